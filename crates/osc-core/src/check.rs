@@ -1,0 +1,34 @@
+//! Input validation at the public entry points: lengths, finiteness, unit quaternions.
+
+use crate::error::{Error, Result};
+use crate::joint::{JointKind, QUATERNION_NORM_TOLERANCE};
+use crate::model::Model;
+
+pub(crate) fn finite(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
+    if x.len() != expected {
+        return Err(Error::WrongLength { what, expected, got: x.len() });
+    }
+    match x.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(Error::NonFinite { what, index, value: x[index] }),
+        None => Ok(()),
+    }
+}
+
+/// A configuration: length nq, finite, unit quaternions.
+pub(crate) fn configuration(model: &Model, q: &[f64]) -> Result<()> {
+    finite("q", q, model.nq())?;
+    for (i, j) in model.joints().iter().enumerate() {
+        if let JointKind::FreeFlyer = j.kind {
+            let quat = &q[j.idx_q + 3..j.idx_q + 7];
+            let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {
+                return Err(Error::NotUnitQuaternion { joint: model.joint_names()[i].clone(), norm });
+            }
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn velocity(model: &Model, what: &'static str, v: &[f64]) -> Result<()> {
+    finite(what, v, model.nv())
+}

@@ -1,0 +1,87 @@
+//! Forward kinematics: placements, velocities and accelerations of every body, in world axes.
+//!
+//! The stage functions `update_*` trust their inputs (the checked entry points validate them) and
+//! each needs the previous stage done on the same `Data`.
+
+use crate::check;
+use crate::data::Data;
+use crate::error::Result;
+use crate::model::Model;
+use crate::spatial::Motion;
+
+/// Placements `o_m_i`, world motion subspaces `o_s` and world inertias `o_inertia` at `q`.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    check::configuration(model, q)?;
+    update_placements(model, data, q);
+    Ok(())
+}
+
+/// As [`forward_kinematics`], plus velocities `o_v` and the velocity-product accelerations `o_a_bias`.
+pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
+    check::configuration(model, q)?;
+    check::velocity(model, "v", v)?;
+    update_placements(model, data, q);
+    update_velocities(model, data, q, v);
+    Ok(())
+}
+
+/// As [`forward_kinematics_velocity`], plus the accelerations `o_a` for joint accelerations `a`.
+pub fn forward_kinematics_acceleration(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) -> Result<()> {
+    check::velocity(model, "a", a)?;
+    forward_kinematics_velocity(model, data, q, v)?;
+    update_accelerations(model, data, a);
+    Ok(())
+}
+
+/// Stage 1 (unchecked): `oMi = oMλ · placement · X_J(q)`, `oS = oMi · S`, `oI = oMi · I`.
+pub fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
+    for i in 1..model.njoints() {
+        let j = &model.joints[i];
+        let qi = &q[j.idx_q..j.idx_q + j.nq];
+        let o_m_i = data.o_m_i[model.parents[i]] * (model.placements[i] * j.kind.transform(qi));
+        let dofs = j.idx_v..j.idx_v + j.nv;
+        if model.has_variable_subspace && !j.kind.has_constant_subspace() {
+            j.kind.update_subspace(qi, &mut data.s_local[dofs.clone()]);
+        }
+        for k in dofs {
+            data.o_s[k] = o_m_i.act_motion(&data.s_local[k]);
+        }
+        data.o_inertia[i] = o_m_i.act_inertia(&model.inertias[i]);
+        data.o_m_i[i] = o_m_i;
+    }
+}
+
+/// Stage 2 (unchecked): `v_i = v_λ + S q̇`, and the acceleration at `v̇ = 0`,
+/// `a_i = a_λ + v_i × (S q̇) + oMi · (Ṡ q̇)` (world-frame derivative of `S` fixed in body i).
+pub fn update_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
+    for i in 1..model.njoints() {
+        let j = &model.joints[i];
+        let p = model.parents[i];
+        let mut v_j = Motion::zero();
+        for k in j.idx_v..j.idx_v + j.nv {
+            v_j += data.o_s[k] * v[k];
+        }
+        let o_v = data.o_v[p] + v_j;
+        let mut a_bias = data.o_a_bias[p] + o_v.cross(&v_j);
+        if model.has_variable_subspace && !j.kind.has_constant_subspace() {
+            let c = j.kind.subspace_rate(&q[j.idx_q..j.idx_q + j.nq], &v[j.idx_v..j.idx_v + j.nv]);
+            data.c_local[i] = c;
+            a_bias += data.o_m_i[i].act_motion(&c);
+        }
+        data.o_v[i] = o_v;
+        data.o_a_bias[i] = a_bias;
+    }
+}
+
+/// Stage 3 (unchecked): `a_i = a_λ + (bias of joint i) + S q̈`.
+pub fn update_accelerations(model: &Model, data: &mut Data, a: &[f64]) {
+    for i in 1..model.njoints() {
+        let j = &model.joints[i];
+        let p = model.parents[i];
+        let mut acc = data.o_a[p] + (data.o_a_bias[i] - data.o_a_bias[p]);
+        for k in j.idx_v..j.idx_v + j.nv {
+            acc += data.o_s[k] * a[k];
+        }
+        data.o_a[i] = acc;
+    }
+}

@@ -1,0 +1,171 @@
+//! The kinematic tree: immutable once built, shared freely (it is `Send + Sync`).
+
+use crate::error::{Error, Result};
+use crate::joint::JointKind;
+use crate::spatial::{Inertia, Se3, Vector3};
+
+/// Index of a joint, and of the body it moves. Index 0 is the universe (the fixed world body).
+pub type JointIndex = usize;
+
+/// Index of a frame, resolved once by [`Model::frame_id`] so hot paths never look up names.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct FrameId(pub usize);
+
+/// A joint with its place in `q` and `v`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointModel {
+    pub kind: JointKind,
+    /// First index of this joint in `q`.
+    pub idx_q: usize,
+    /// First index of this joint in `v` (and in τ, the rows of M, the columns of Jacobians).
+    pub idx_v: usize,
+    pub nq: usize,
+    pub nv: usize,
+}
+
+/// A named frame fixed to a body: a link of a URDF, a body of an .osim, a task frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub name: String,
+    /// The joint whose body carries the frame (0: the world).
+    pub joint: JointIndex,
+    /// Placement of the frame in that body's frame.
+    pub placement: Se3,
+}
+
+/// A kinematic tree of joints in depth-first order (parents before children, subtrees
+/// contiguous), with body inertias, frames and gravity. Built by [`crate::ModelBuilder`].
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub(crate) name: String,
+    pub(crate) joint_names: Vec<String>,
+    pub(crate) parents: Vec<JointIndex>,
+    pub(crate) joints: Vec<JointModel>,
+    pub(crate) placements: Vec<Se3>,
+    pub(crate) inertias: Vec<Inertia>,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) gravity: Vector3<f64>,
+    pub(crate) nq: usize,
+    pub(crate) nv: usize,
+    /// `dof_parent[k]`: the nearest dof on the path from dof k to the root (the parent in the
+    /// tree expanded to one dof per node), `NO_DOF` at the root. M's sparsity follows it.
+    pub(crate) dof_parent: Vec<usize>,
+    /// `dof_joint[k]`: the joint owning dof k.
+    pub(crate) dof_joint: Vec<JointIndex>,
+    /// `last_dof[i]`: the last dof on the path from joint i to the root (`NO_DOF` if none).
+    pub(crate) last_dof: Vec<usize>,
+    /// `subtree_end[i]`: one past the last joint of the subtree rooted at i.
+    pub(crate) subtree_end: Vec<JointIndex>,
+    /// True when some joint has a configuration-dependent motion subspace.
+    pub(crate) has_variable_subspace: bool,
+}
+
+/// Marks "no dof" in [`Model::dof_parent`]-style arrays.
+pub const NO_DOF: usize = usize::MAX;
+
+impl Model {
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Number of joints including the universe (index 0).
+    pub fn njoints(&self) -> usize {
+        self.joints.len()
+    }
+
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+
+    pub fn nframes(&self) -> usize {
+        self.frames.len()
+    }
+
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+
+    /// Joint names, index 0 being `"universe"`.
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    pub fn joint(&self, i: JointIndex) -> &JointModel {
+        &self.joints[i]
+    }
+
+    pub fn joints(&self) -> &[JointModel] {
+        &self.joints
+    }
+
+    pub fn parent(&self, i: JointIndex) -> JointIndex {
+        self.parents[i]
+    }
+
+    /// Placement of joint i's frame in its parent body.
+    pub fn joint_placement(&self, i: JointIndex) -> &Se3 {
+        &self.placements[i]
+    }
+
+    /// Inertia of the body moved by joint i, in that body's frame.
+    pub fn body_inertia(&self, i: JointIndex) -> &Inertia {
+        &self.inertias[i]
+    }
+
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    pub fn frame(&self, id: FrameId) -> Result<&Frame> {
+        self.frames.get(id.0).ok_or(Error::FrameOutOfRange(id.0))
+    }
+
+    pub fn frame_id(&self, name: &str) -> Result<FrameId> {
+        self.frames
+            .iter()
+            .position(|f| f.name == name)
+            .map(FrameId)
+            .ok_or_else(|| Error::UnknownFrame(name.to_string()))
+    }
+
+    pub fn joint_id(&self, name: &str) -> Result<JointIndex> {
+        self.joint_names
+            .iter()
+            .position(|n| n == name)
+            .filter(|&i| i > 0)
+            .ok_or_else(|| Error::UnknownJoint(name.to_string()))
+    }
+
+    /// Dof parent array (see the field doc); `NO_DOF` marks the root.
+    pub fn dof_parents(&self) -> &[usize] {
+        &self.dof_parent
+    }
+
+    /// One past the last joint of the subtree rooted at joint i.
+    pub fn subtree_end(&self, i: JointIndex) -> JointIndex {
+        self.subtree_end[i]
+    }
+
+    /// True if joint `ancestor` lies on the path from joint `j` to the root (or is `j`).
+    pub fn is_ancestor(&self, ancestor: JointIndex, j: JointIndex) -> bool {
+        ancestor <= j && j < self.subtree_end[ancestor]
+    }
+
+    /// Mass of all moving bodies.
+    pub fn total_mass(&self) -> f64 {
+        self.inertias.iter().skip(1).map(|y| y.mass).sum()
+    }
+
+    /// The neutral configuration (all joints at zero, identity quaternions).
+    pub fn neutral(&self) -> Vec<f64> {
+        let mut q = vec![0.0; self.nq];
+        for j in &self.joints[1..] {
+            j.kind.neutral(&mut q[j.idx_q..j.idx_q + j.nq]);
+        }
+        q
+    }
+}
