@@ -193,6 +193,8 @@ impl ModelBuilder {
             nv,
             dof_parent: Vec::new(),
             dof_joint: Vec::new(),
+            dof_ancestors: Vec::new(),
+            dof_ancestor_start: Vec::new(),
             last_dof: Vec::new(),
             subtree_end: Vec::new(),
             has_variable_subspace: false,
@@ -242,6 +244,18 @@ fn finish_topology(m: &mut Model) -> Result<(), Error> {
         }
         last_dof[i] = prev;
     }
+    let mut dof_ancestors = Vec::new();
+    let mut dof_ancestor_start = vec![0];
+    for k in 0..m.nv {
+        let mut d = dof_parent[k];
+        while d != NO_DOF {
+            dof_ancestors.push(d);
+            d = dof_parent[d];
+        }
+        dof_ancestor_start.push(dof_ancestors.len());
+    }
+    m.dof_ancestors = dof_ancestors;
+    m.dof_ancestor_start = dof_ancestor_start;
     m.has_variable_subspace = m.joints.iter().any(|j| !j.kind.has_constant_subspace());
     m.dof_parent = dof_parent;
     m.dof_joint = dof_joint;

@@ -1,5 +1,6 @@
 //! The workspace of one model: every buffer the algorithms write, allocated once.
 
+use crate::cholesky::TreeFactor;
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, Se3, Vector3};
 use nalgebra::{DMatrix, DVector};
@@ -43,10 +44,10 @@ pub struct Data {
     pub o_ycrb: Vec<Inertia>,
     /// `nv × nv` joint-space mass matrix M(q), both triangles. Filled by `crba`.
     pub mass_matrix: DMatrix<f64>,
-    /// `nv × nv` factor of M = Lᵀ D L along the tree: the unit lower factor L below the diagonal
-    /// (only entries (k, j) with j an ancestor dof of k are meaningful), D on the diagonal.
-    /// Filled by `factorize_mass_matrix` (and `forward_dynamics`).
-    pub mass_factor: DMatrix<f64>,
+    /// The factor M = Lᵀ D L along the tree (D's diagonal and L's rows packed along each dof's
+    /// path to the root). Filled by `factorize_mass_matrix` (and `forward_dynamics`,
+    /// `compute_all_terms`).
+    pub mass_factor: TreeFactor,
     /// `[nv]` nonlinear effects `h = b + g` = rnea(q, v, 0). Filled by `nonlinear_effects`.
     pub nle: DVector<f64>,
     /// `[nv]` gravity torques g(q) = rnea(q, 0, 0). Filled by `gravity_torques`.
@@ -84,7 +85,7 @@ impl Data {
             o_f: vec![Force::zero(); nj],
             o_ycrb: vec![Inertia::zero(); nj],
             mass_matrix: DMatrix::zeros(nv, nv),
-            mass_factor: DMatrix::zeros(nv, nv),
+            mass_factor: TreeFactor::new(model),
             nle: DVector::zeros(nv),
             gravity_torque: DVector::zeros(nv),
             tau: DVector::zeros(nv),

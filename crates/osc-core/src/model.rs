@@ -54,6 +54,11 @@ pub struct Model {
     pub(crate) dof_joint: Vec<JointIndex>,
     /// `last_dof[i]`: the last dof on the path from joint i to the root (`NO_DOF` if none).
     pub(crate) last_dof: Vec<usize>,
+    /// For each dof k, the dofs on its path to the root, nearest first (k excluded), flattened:
+    /// `dof_ancestors[dof_ancestor_start[k]..dof_ancestor_start[k + 1]]`. The tree factor of M
+    /// stores its rows in the same layout.
+    pub(crate) dof_ancestors: Vec<usize>,
+    pub(crate) dof_ancestor_start: Vec<usize>,
     /// `subtree_end[i]`: one past the last joint of the subtree rooted at i.
     pub(crate) subtree_end: Vec<JointIndex>,
     /// True when some joint has a configuration-dependent motion subspace.
@@ -145,6 +150,11 @@ impl Model {
         &self.dof_parent
     }
 
+    /// The dofs on the path from dof k to the root, nearest first (k excluded).
+    pub fn dof_ancestors(&self, k: usize) -> &[usize] {
+        &self.dof_ancestors[self.dof_ancestor_start[k]..self.dof_ancestor_start[k + 1]]
+    }
+
     /// One past the last joint of the subtree rooted at joint i.
     pub fn subtree_end(&self, i: JointIndex) -> JointIndex {
         self.subtree_end[i]
@@ -158,6 +168,15 @@ impl Model {
     /// Mass of all moving bodies.
     pub fn total_mass(&self) -> f64 {
         self.inertias.iter().skip(1).map(|y| y.mass).sum()
+    }
+
+    /// The same model under another gravity (for example none, for energy-conservation checks).
+    pub fn with_gravity(mut self, gravity: Vector3<f64>) -> Result<Model> {
+        if !gravity.iter().all(|g| g.is_finite()) {
+            return Err(crate::error::ModelError::InvalidGravity([gravity.x, gravity.y, gravity.z]).into());
+        }
+        self.gravity = gravity;
+        Ok(self)
     }
 
     /// The neutral configuration (all joints at zero, identity quaternions).

@@ -32,6 +32,9 @@ pub struct TaskSpace {
     pub damping: f64,
     /// Smallest Cholesky pivot of `J M⁻¹ Jᵀ + δ 1` in the last `update` (a conditioning gauge).
     pub min_pivot: f64,
+    /// `nv × m` Jᵀ (columns contiguous for the products).
+    jt: DMatrix<f64>,
+    /// `nv × m` `D^{-½} L⁻ᵀ Jᵀ`.
     y: DMatrix<f64>,
     chol: DMatrix<f64>,
 }
@@ -52,6 +55,7 @@ impl TaskSpace {
             null_projector: DMatrix::zeros(nv, nv),
             damping: 0.0,
             min_pivot: 0.0,
+            jt: DMatrix::zeros(nv, m),
             y: DMatrix::zeros(nv, m),
             chol: DMatrix::zeros(m, m),
         })
@@ -79,21 +83,23 @@ impl TaskSpace {
             }
         }
         let factor = &data.mass_factor;
-        // Y = D^{-½} L⁻ᵀ Jᵀ, column r from task row r.
+        // Jᵀ by columns (one per task row), then Y = D^{-½} L⁻ᵀ Jᵀ.
         for r in 0..m {
-            let col = column_mut(&mut self.y, r);
-            for (k, c) in col.iter_mut().enumerate() {
+            let jt = column_mut(&mut self.jt, r);
+            for (k, c) in jt.iter_mut().enumerate() {
                 *c = self.jacobian[(r, k)];
             }
-            solve_lt(model, factor, col);
-            for (k, c) in col.iter_mut().enumerate() {
-                *c /= factor[(k, k)].sqrt();
+            let y = column_mut(&mut self.y, r);
+            y.copy_from_slice(column(&self.jt, r));
+            solve_lt(model, factor, y);
+            for (c, d) in y.iter_mut().zip(&factor.d) {
+                *c /= d.sqrt();
             }
         }
         // J M⁻¹ Jᵀ = Yᵀ Y.
         for a in 0..m {
             for b in a..m {
-                let s = self.y.column(a).dot(&self.y.column(b));
+                let s = dot(column(&self.y, a), column(&self.y, b));
                 self.lambda_inv[(a, b)] = s;
                 self.lambda_inv[(b, a)] = s;
             }
@@ -104,28 +110,41 @@ impl TaskSpace {
         }
         self.min_pivot = cholesky_in_place(&mut self.chol)?;
         invert_from_cholesky(&self.chol, &mut self.lambda);
-        // J̄ = L⁻¹ D^{-½} (Y Λ).
+        // J̄ = L⁻¹ D^{-½} (Y Λ), column by column.
         for c in 0..m {
-            for k in 0..nv {
-                let mut s = 0.0;
-                for r in 0..m {
-                    s += self.y[(k, r)] * self.lambda[(r, c)];
-                }
-                self.jbar[(k, c)] = s / factor[(k, k)].sqrt();
+            let out = column_mut(&mut self.jbar, c);
+            out.fill(0.0);
+            for r in 0..m {
+                axpy(self.lambda[(r, c)], column(&self.y, r), out);
             }
-            solve_l(model, factor, column_mut(&mut self.jbar, c));
+            for (x, d) in out.iter_mut().zip(&factor.d) {
+                *x /= d.sqrt();
+            }
+            solve_l(model, factor, out);
         }
-        // N = 1 − Jᵀ J̄ᵀ.
+        // N = 1 − Jᵀ J̄ᵀ: column b is e_b − Σ_r J̄[b, r] Jᵀ[:, r].
         for b in 0..nv {
-            for a in 0..nv {
-                let mut s = if a == b { 1.0 } else { 0.0 };
-                for r in 0..m {
-                    s -= self.jacobian[(r, a)] * self.jbar[(b, r)];
-                }
-                self.null_projector[(a, b)] = s;
+            let n_b = column_mut(&mut self.null_projector, b);
+            n_b.fill(0.0);
+            n_b[b] = 1.0;
+            for r in 0..m {
+                axpy(-self.jbar[(b, r)], column(&self.jt, r), n_b);
             }
         }
         Ok(())
+    }
+}
+
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `y += alpha x`.
+#[inline]
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
     }
 }
 
@@ -181,6 +200,12 @@ fn invert_from_cholesky(l: &DMatrix<f64>, out: &mut DMatrix<f64>) {
 }
 
 /// Column `c` of a column-major matrix as a slice.
+fn column(m: &DMatrix<f64>, c: usize) -> &[f64] {
+    let n = m.nrows();
+    &m.as_slice()[c * n..(c + 1) * n]
+}
+
+/// Column `c` of a column-major matrix as a mutable slice.
 fn column_mut(m: &mut DMatrix<f64>, c: usize) -> &mut [f64] {
     let n = m.nrows();
     &mut m.as_mut_slice()[c * n..(c + 1) * n]
