@@ -265,7 +265,7 @@ fn task_space_inertia_and_null_space_projector() {
             assert!(e < 1e-8, "{name}: Λ (J M⁻¹ Jᵀ) − 1 = {e:e}");
             // J̄ = M⁻¹ Jᵀ Λ and N = 1 − Jᵀ J̄ᵀ.
             let jbar = &m_inv * j.transpose() * &task.lambda;
-            let e = rel_err(task.jbar.as_slice(), jbar.as_slice());
+            let e = rel_err(task.jbar_t.transpose().as_slice(), jbar.as_slice());
             assert!(e < 1e-8, "{name}: J̄ relative {e:e}");
             // Null-space property: J M⁻¹ N τ = 0 for any τ.
             let tau = DVector::from_vec(rng.vec(model.nv(), -10.0, 10.0));

@@ -197,6 +197,11 @@ impl ModelBuilder {
             dof_ancestor_start: Vec::new(),
             last_dof: Vec::new(),
             subtree_end: Vec::new(),
+            paths: Vec::new(),
+            body_com: Vec::new(),
+            body_i_com: Vec::new(),
+            free_flyers: Vec::new(),
+            placement_rot_identity: Vec::new(),
             has_variable_subspace: false,
         };
         finish_topology(&mut model)?;
@@ -256,6 +261,11 @@ fn finish_topology(m: &mut Model) -> Result<(), Error> {
     }
     m.dof_ancestors = dof_ancestors;
     m.dof_ancestor_start = dof_ancestor_start;
+    m.body_com = m.inertias.iter().map(|y| y.com()).collect();
+    m.body_i_com = m.inertias.iter().map(|y| y.inertia_at_com()).collect();
+    m.free_flyers = (0..nj).filter(|&i| m.joints[i].kind == JointKind::FreeFlyer).collect();
+    m.paths = m.joints.iter().map(|j| crate::joint::JointPath::of(&j.kind)).collect();
+    m.placement_rot_identity = m.placements.iter().map(|p| p.rot == Matrix3::identity()).collect();
     m.has_variable_subspace = m.joints.iter().any(|j| !j.kind.has_constant_subspace());
     m.dof_parent = dof_parent;
     m.dof_joint = dof_joint;

@@ -1,24 +1,27 @@
 //! Input validation at the public entry points: lengths, finiteness, unit quaternions.
 
 use crate::error::{Error, Result};
-use crate::joint::{JointKind, QUATERNION_NORM_TOLERANCE};
+use crate::joint::QUATERNION_NORM_TOLERANCE;
 use crate::model::Model;
 
 pub(crate) fn finite(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
     if x.len() != expected {
         return Err(Error::WrongLength { what, expected, got: x.len() });
     }
-    match x.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(Error::NonFinite { what, index, value: x[index] }),
-        None => Ok(()),
+    // x·0 is 0 for finite x and NaN otherwise: a branch-free sum, then a search only on failure.
+    if x.iter().fold(0.0, |s, v| s + v * 0.0) == 0.0 {
+        return Ok(());
     }
+    let index = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    Err(Error::NonFinite { what, index, value: x[index] })
 }
 
 /// A configuration: length nq, finite, unit quaternions.
 pub(crate) fn configuration(model: &Model, q: &[f64]) -> Result<()> {
     finite("q", q, model.nq())?;
-    for (i, j) in model.joints().iter().enumerate() {
-        if let JointKind::FreeFlyer = j.kind {
+    for &i in &model.free_flyers {
+        let j = &model.joints[i];
+        {
             let quat = &q[j.idx_q + 3..j.idx_q + 7];
             let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
             if (norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE {

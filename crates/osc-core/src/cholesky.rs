@@ -74,8 +74,9 @@ pub fn solve_lt(model: &Model, f: &TreeFactor, x: &mut [f64]) {
         if xk == 0.0 {
             continue;
         }
-        for t in start[k]..start[k + 1] {
-            x[anc[t]] -= f.l[t] * xk;
+        let r = start[k]..start[k + 1];
+        for (&a, l) in anc[r.clone()].iter().zip(&f.l[r]) {
+            x[a] -= l * xk;
         }
     }
 }
@@ -84,11 +85,9 @@ pub fn solve_lt(model: &Model, f: &TreeFactor, x: &mut [f64]) {
 pub fn solve_l(model: &Model, f: &TreeFactor, x: &mut [f64]) {
     let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);
     for k in 0..model.nv {
-        let mut s = x[k];
-        for t in start[k]..start[k + 1] {
-            s -= f.l[t] * x[anc[t]];
-        }
-        x[k] = s;
+        let r = start[k]..start[k + 1];
+        let s: f64 = anc[r.clone()].iter().zip(&f.l[r]).map(|(&a, l)| l * x[a]).sum();
+        x[k] -= s;
     }
 }
 
@@ -104,4 +103,35 @@ pub fn solve_mass_matrix(model: &Model, f: &TreeFactor, x: &mut [f64]) {
     solve_lt(model, f, x);
     solve_d(f, x);
     solve_l(model, f, x);
+}
+
+/// Applies [`solve_lt`] to every row of `x`, a `rows × nv` column-major matrix (one column per
+/// dof): `X ← X L⁻¹`. The work is whole-column updates, contiguous in memory.
+pub fn solve_lt_rows(model: &Model, f: &TreeFactor, x: &mut [f64], rows: usize) {
+    let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);
+    for k in (0..model.nv).rev() {
+        let (before, from_k) = x.split_at_mut(k * rows);
+        let xk = &from_k[..rows];
+        for t in start[k]..start[k + 1] {
+            let (a, l) = (anc[t], f.l[t]);
+            for (xa, xkv) in before[a * rows..(a + 1) * rows].iter_mut().zip(xk) {
+                *xa -= l * xkv;
+            }
+        }
+    }
+}
+
+/// Applies [`solve_l`] to every row of `x`, a `rows × nv` column-major matrix: `X ← X L⁻ᵀ`.
+pub fn solve_l_rows(model: &Model, f: &TreeFactor, x: &mut [f64], rows: usize) {
+    let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);
+    for k in 0..model.nv {
+        let (before, from_k) = x.split_at_mut(k * rows);
+        let xk = &mut from_k[..rows];
+        for t in start[k]..start[k + 1] {
+            let (a, l) = (anc[t], f.l[t]);
+            for (xkv, xa) in xk.iter_mut().zip(&before[a * rows..(a + 1) * rows]) {
+                *xkv -= l * xa;
+            }
+        }
+    }
 }

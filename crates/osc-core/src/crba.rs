@@ -4,7 +4,7 @@ use crate::check;
 use crate::data::Data;
 use crate::error::Result;
 use crate::kinematics::update_placements;
-use crate::model::{Model, NO_DOF};
+use crate::model::Model;
 use nalgebra::DMatrix;
 
 /// The mass matrix M(q) (both triangles); fills `data.mass_matrix`.
@@ -26,12 +26,12 @@ pub fn update_mass_matrix(model: &Model, data: &mut Data) {
         let y = data.o_ycrb[i];
         for k in j.idx_v..j.idx_v + j.nv {
             let f = y.mul_motion(&data.o_s[k]);
-            let mut d = model.last_dof[i];
-            while d != NO_DOF {
+            m[(k, k)] = data.o_s[k].dot(&f);
+            // The flat ancestor list, not a walk up `dof_parent`: independent loads, no chain.
+            for &d in model.dof_ancestors(k) {
                 let mdk = data.o_s[d].dot(&f);
                 m[(d, k)] = mdk;
                 m[(k, d)] = mdk;
-                d = model.dof_parent[d];
             }
         }
         let p = model.parents[i];

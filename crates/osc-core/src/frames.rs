@@ -96,14 +96,16 @@ pub fn write_frame_jacobian(
             out[(r, c)] = 0.0;
         }
     }
-    let mut d = model.last_dof[f.joint];
-    while d != NO_DOF {
+    let last = model.last_dof[f.joint];
+    if last == NO_DOF {
+        return Ok(());
+    }
+    for &d in std::iter::once(&last).chain(model.dof_ancestors(last)) {
         let col = express(&o_m_f, data.o_s[d].at_point(&o_m_f.trans), reference);
         for r in 0..3 {
             out[(row0 + r, d)] = col.lin[r];
             out[(row0 + 3 + r, d)] = col.ang[r];
         }
-        d = model.dof_parent[d];
     }
     Ok(())
 }

@@ -157,6 +157,37 @@ impl JointKind {
     }
 }
 
+/// How the kinematics evaluates a joint: a fast path for the common kinds, chosen once when the
+/// model is built, and the general path through [`JointKind`] for everything else.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum JointPath {
+    /// Revolute about the x (0), y (1) or z (2) axis of the joint frame.
+    RevoluteAligned(usize),
+    Revolute(Vector3<f64>),
+    Prismatic(Vector3<f64>),
+    FreeFlyer,
+    /// No dof (the universe).
+    Fixed,
+    /// Through `JointKind::transform` and the local subspace: the path of configuration-dependent
+    /// joints (OpenSim's function-coupled joints, which the next joint kinds add).
+    #[allow(dead_code)]
+    General,
+}
+
+impl JointPath {
+    pub(crate) fn of(kind: &JointKind) -> Self {
+        match kind {
+            JointKind::Revolute { axis } => match (0..3).find(|&k| axis[k] == 1.0) {
+                Some(k) => JointPath::RevoluteAligned(k),
+                None => JointPath::Revolute(*axis),
+            },
+            JointKind::Prismatic { axis } => JointPath::Prismatic(*axis),
+            JointKind::FreeFlyer => JointPath::FreeFlyer,
+            JointKind::Fixed => JointPath::Fixed,
+        }
+    }
+}
+
 /// Rotation by `angle` about the unit `axis` (Rodrigues), exact for axis-aligned axes.
 #[inline]
 pub fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {

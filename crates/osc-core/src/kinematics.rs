@@ -7,7 +7,8 @@ use crate::check;
 use crate::data::Data;
 use crate::error::Result;
 use crate::model::Model;
-use crate::spatial::Motion;
+use crate::joint::{axis_rotation, JointPath};
+use crate::spatial::{Inertia, Motion, Se3, Vector3};
 
 /// Placements `o_m_i`, world motion subspaces `o_s` and world inertias `o_inertia` at `q`.
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
@@ -34,19 +35,73 @@ pub fn forward_kinematics_acceleration(model: &Model, data: &mut Data, q: &[f64]
 }
 
 /// Stage 1 (unchecked): `oMi = oMλ · placement · X_J(q)`, `oS = oMi · S`, `oI = oMi · I`.
+/// The common joint kinds take fast paths that never form `X_J` or multiply by zeros.
 pub fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.njoints() {
         let j = &model.joints[i];
-        let qi = &q[j.idx_q..j.idx_q + j.nq];
-        let o_m_i = data.o_m_i[model.parents[i]] * (model.placements[i] * j.kind.transform(qi));
-        let dofs = j.idx_v..j.idx_v + j.nv;
-        if model.has_variable_subspace && !j.kind.has_constant_subspace() {
-            j.kind.update_subspace(qi, &mut data.s_local[dofs.clone()]);
+        let parent = &data.o_m_i[model.parents[i]];
+        let pl = &model.placements[i];
+        // The joint frame in the world.
+        let (mut rot, mut trans) = if model.placement_rot_identity[i] {
+            (parent.rot, parent.rot * pl.trans + parent.trans)
+        } else {
+            (parent.rot * pl.rot, parent.rot * pl.trans + parent.trans)
+        };
+        let iv = j.idx_v;
+        match model.paths[i] {
+            JointPath::RevoluteAligned(ax) => {
+                let (s, c) = q[j.idx_q].sin_cos();
+                let (a, b) = match ax {
+                    0 => (1, 2),
+                    1 => (2, 0),
+                    _ => (0, 1),
+                };
+                let (ca, cb) = (rot.column(a).into_owned(), rot.column(b).into_owned());
+                rot.set_column(a, &(ca * c + cb * s));
+                rot.set_column(b, &(cb * c - ca * s));
+                let w = rot.column(ax).into_owned();
+                data.o_s[iv] = Motion::new(trans.cross(&w), w);
+            }
+            JointPath::Revolute(axis) => {
+                let w = rot * axis;
+                rot *= axis_rotation(&axis, q[j.idx_q]);
+                data.o_s[iv] = Motion::new(trans.cross(&w), w);
+            }
+            JointPath::Prismatic(axis) => {
+                let d = rot * axis;
+                trans += d * q[j.idx_q];
+                data.o_s[iv] = Motion::new(d, Vector3::zeros());
+            }
+            JointPath::FreeFlyer => {
+                let x_j = j.kind.transform(&q[j.idx_q..j.idx_q + 7]);
+                trans += rot * x_j.trans;
+                rot *= x_j.rot;
+                for k in 0..3 {
+                    let c = rot.column(k).into_owned();
+                    data.o_s[iv + k] = Motion::new(c, Vector3::zeros());
+                    data.o_s[iv + 3 + k] = Motion::new(trans.cross(&c), c);
+                }
+            }
+            JointPath::Fixed => {}
+            JointPath::General => {
+                let qi = &q[j.idx_q..j.idx_q + j.nq];
+                let x_j = j.kind.transform(qi);
+                trans += rot * x_j.trans;
+                rot *= x_j.rot;
+                let dofs = iv..iv + j.nv;
+                if !j.kind.has_constant_subspace() {
+                    j.kind.update_subspace(qi, &mut data.s_local[dofs.clone()]);
+                }
+                let o_m_i = Se3::new(rot, trans);
+                for k in dofs {
+                    data.o_s[k] = o_m_i.act_motion(&data.s_local[k]);
+                }
+            }
         }
-        for k in dofs {
-            data.o_s[k] = o_m_i.act_motion(&data.s_local[k]);
-        }
-        data.o_inertia[i] = o_m_i.act_inertia(&model.inertias[i]);
+        let o_m_i = Se3::new(rot, trans);
+        let y = &model.inertias[i];
+        data.o_inertia[i] =
+            if y.mass > 0.0 { Inertia::placed(y.mass, &model.body_com[i], &model.body_i_com[i], &o_m_i) } else { Inertia::zero() };
         data.o_m_i[i] = o_m_i;
     }
 }

@@ -61,6 +61,16 @@ pub struct Model {
     pub(crate) dof_ancestor_start: Vec<usize>,
     /// `subtree_end[i]`: one past the last joint of the subtree rooted at i.
     pub(crate) subtree_end: Vec<JointIndex>,
+    /// Kinematics fast path of each joint.
+    pub(crate) paths: Vec<crate::joint::JointPath>,
+    /// True when the joint placement's rotation is exactly the identity (skips a 3×3 product).
+    pub(crate) placement_rot_identity: Vec<bool>,
+    /// Centre of mass and rotational inertia about it of each body, in its frame (the inertia in
+    /// the form the kinematics places it).
+    pub(crate) body_com: Vec<Vector3<f64>>,
+    pub(crate) body_i_com: Vec<crate::spatial::Matrix3<f64>>,
+    /// The free-flyer joints (their quaternions are checked in every configuration).
+    pub(crate) free_flyers: Vec<JointIndex>,
     /// True when some joint has a configuration-dependent motion subspace.
     pub(crate) has_variable_subspace: bool,
 }

@@ -1,14 +1,16 @@
 //! Operational-space quantities for stacked frame tasks (Khatib): `Λ = (J M⁻¹ Jᵀ)⁻¹`,
 //! `J̄ = M⁻¹ Jᵀ Λ` and the dynamically consistent null-space projector `N = 1 − Jᵀ J̄ᵀ`.
 //!
-//! With the tree factorisation `M = Lᵀ D L`, `J M⁻¹ Jᵀ = Yᵀ Y` for `Y = D^{-½} L⁻ᵀ Jᵀ`: one sparse
-//! triangular solve per task row instead of forming M⁻¹.
+//! With the tree factorisation `M = Lᵀ D L`, `J M⁻¹ Jᵀ = W Wᵀ` for `W = J L⁻¹ D^{-½}` and
+//! `J̄ᵀ = Λ W D^{-½} L⁻ᵀ`: sparse triangular solves applied to whole task columns, never M⁻¹.
+//! Every m × nv matrix here is stored column-major with one column per dof and handled as 6-row
+//! blocks (one per task and dof), so the solves and products are fixed-size and skip the blocks
+//! that the tree makes zero.
 
-use crate::cholesky::{solve_l, solve_lt};
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::frames::{get_frame_bias_acceleration, write_frame_jacobian, ReferenceFrame};
-use crate::model::{FrameId, Model};
+use crate::model::{FrameId, Model, NO_DOF};
 use nalgebra::{DMatrix, DVector};
 
 /// Workspace and results for a stack of 6-dof frame tasks, rows `[v; ω]` per frame in world axes
@@ -16,7 +18,9 @@ use nalgebra::{DMatrix, DVector};
 #[derive(Clone, Debug)]
 pub struct TaskSpace {
     frames: Vec<FrameId>,
-    /// `m × nv` stacked frame Jacobians (m = 6 × number of frames).
+    /// Per task, the dofs that move its frame (the others have zero Jacobian columns).
+    support: Vec<Vec<usize>>,
+    /// `m × nv` stacked frame Jacobians J (m = 6 × number of frames).
     pub jacobian: DMatrix<f64>,
     /// `[m]` stacked bias accelerations `J̇ v`.
     pub bias: DVector<f64>,
@@ -24,40 +28,58 @@ pub struct TaskSpace {
     pub lambda_inv: DMatrix<f64>,
     /// `m × m` task-space inertia `Λ = (J M⁻¹ Jᵀ + δ 1)⁻¹`.
     pub lambda: DMatrix<f64>,
-    /// `nv × m` dynamically consistent generalised inverse `J̄ = M⁻¹ Jᵀ Λ`.
-    pub jbar: DMatrix<f64>,
+    /// `m × nv` transpose of the dynamically consistent generalised inverse, `J̄ᵀ = Λ J M⁻¹`.
+    pub jbar_t: DMatrix<f64>,
     /// `nv × nv` null-space projector `N = 1 − Jᵀ J̄ᵀ` for joint torques.
     pub null_projector: DMatrix<f64>,
     /// Damping `δ ≥ 0` added to the diagonal of `J M⁻¹ Jᵀ` before inverting (0: exact).
     pub damping: f64,
     /// Smallest Cholesky pivot of `J M⁻¹ Jᵀ + δ 1` in the last `update` (a conditioning gauge).
     pub min_pivot: f64,
-    /// `nv × m` Jᵀ (columns contiguous for the products).
-    jt: DMatrix<f64>,
-    /// `nv × m` `D^{-½} L⁻ᵀ Jᵀ`.
-    y: DMatrix<f64>,
+    /// `nv × T`: does dof k move task t's frame (`[k T + t]`)?
+    in_support: Vec<bool>,
+    /// `m × nv` scratch: `W = J L⁻¹ D^{-½}`.
+    w: DMatrix<f64>,
     chol: DMatrix<f64>,
+    /// Λ as `T × T` blocks of 6 × 6, `[t T + u]`.
+    lambda_blocks: Vec<[[f64; 6]; 6]>,
 }
 
 impl TaskSpace {
     pub fn new(model: &Model, frames: &[FrameId]) -> Result<Self> {
+        let mut support = Vec::with_capacity(frames.len());
         for f in frames {
-            model.frame(*f)?;
+            let last = model.last_dof[model.frame(*f)?.joint];
+            let mut s: Vec<usize> = if last == NO_DOF { Vec::new() } else { model.dof_ancestors(last).to_vec() };
+            if last != NO_DOF {
+                s.push(last);
+            }
+            s.sort_unstable();
+            support.push(s);
         }
-        let (m, nv) = (6 * frames.len(), model.nv());
+        let (nt, nv) = (frames.len(), model.nv());
+        let m = 6 * nt;
+        let mut in_support = vec![false; nv * nt];
+        for (t, sup) in support.iter().enumerate() {
+            for &k in sup {
+                in_support[k * nt + t] = true;
+            }
+        }
         Ok(Self {
             frames: frames.to_vec(),
+            support,
             jacobian: DMatrix::zeros(m, nv),
             bias: DVector::zeros(m),
             lambda_inv: DMatrix::zeros(m, m),
             lambda: DMatrix::zeros(m, m),
-            jbar: DMatrix::zeros(nv, m),
+            jbar_t: DMatrix::zeros(m, nv),
             null_projector: DMatrix::zeros(nv, nv),
             damping: 0.0,
             min_pivot: 0.0,
-            jt: DMatrix::zeros(nv, m),
-            y: DMatrix::zeros(nv, m),
+            in_support,
+            w: DMatrix::zeros(m, nv),
             chol: DMatrix::zeros(m, m),
+            lambda_blocks: vec![[[0.0; 6]; 6]; nt * nt],
         })
     }
 
@@ -72,80 +94,150 @@ impl TaskSpace {
 
     /// Recomputes everything from `data` after `compute_all_terms` (placements, velocities and the
     /// mass-matrix factor must be current).
+    ///
+    /// Internally every m × nv matrix is seen as 6-row blocks `[task t, dof k]` (index `k T + t`),
+    /// and blocks off a task's support are known to be zero and skipped.
     pub fn update(&mut self, model: &Model, data: &Data) -> Result<()> {
-        let (m, nv) = (self.dim(), model.nv());
+        let (nt, nv) = (self.frames.len(), model.nv());
         for (t, &f) in self.frames.iter().enumerate() {
             write_frame_jacobian(model, data, f, ReferenceFrame::LocalWorldAligned, &mut self.jacobian, 6 * t)?;
             let b = get_frame_bias_acceleration(model, data, f, ReferenceFrame::LocalWorldAligned)?;
-            for r in 0..3 {
-                self.bias[6 * t + r] = b.lin[r];
-                self.bias[6 * t + 3 + r] = b.ang[r];
-            }
+            self.bias.rows_mut(6 * t, 6).copy_from(&b.to_vector());
         }
         let factor = &data.mass_factor;
-        // Jᵀ by columns (one per task row), then Y = D^{-½} L⁻ᵀ Jᵀ.
-        for r in 0..m {
-            let jt = column_mut(&mut self.jt, r);
-            for (k, c) in jt.iter_mut().enumerate() {
-                *c = self.jacobian[(r, k)];
-            }
-            let y = column_mut(&mut self.y, r);
-            y.copy_from_slice(column(&self.jt, r));
-            solve_lt(model, factor, y);
-            for (c, d) in y.iter_mut().zip(&factor.d) {
-                *c /= d.sqrt();
+        let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);
+        let inv_sqrt_d = |k: usize| 1.0 / factor.d[k].sqrt();
+
+        // W = J L⁻¹ D^{-½}: leaves to root, each block pushed to the dof's ancestors.
+        self.w.copy_from(&self.jacobian);
+        let w = blocks_mut(&mut self.w);
+        for k in (0..nv).rev() {
+            for t in 0..nt {
+                if !self.in_support[k * nt + t] {
+                    continue;
+                }
+                let wk = w[k * nt + t];
+                for (&a, l) in anc[start[k]..start[k + 1]].iter().zip(&factor.l[start[k]..start[k + 1]]) {
+                    axpy6(-l, &wk, &mut w[a * nt + t]);
+                }
+                scale6(inv_sqrt_d(k), &mut w[k * nt + t]);
             }
         }
-        // J M⁻¹ Jᵀ = Yᵀ Y.
-        for a in 0..m {
-            for b in a..m {
-                let s = dot(column(&self.y, a), column(&self.y, b));
-                self.lambda_inv[(a, b)] = s;
-                self.lambda_inv[(b, a)] = s;
+        let w = blocks(&self.w);
+
+        // J M⁻¹ Jᵀ = W Wᵀ, by 6 × 6 blocks over the dofs both tasks share.
+        for t in 0..nt {
+            for u in t..nt {
+                let mut acc = [[0.0; 6]; 6];
+                for k in 0..nv {
+                    if self.in_support[k * nt + t] && self.in_support[k * nt + u] {
+                        let (x, y) = (&w[k * nt + t], &w[k * nt + u]);
+                        for i in 0..6 {
+                            for j in 0..6 {
+                                acc[i][j] += x[i] * y[j];
+                            }
+                        }
+                    }
+                }
+                for i in 0..6 {
+                    for j in 0..6 {
+                        self.lambda_inv[(6 * t + i, 6 * u + j)] = acc[i][j];
+                        self.lambda_inv[(6 * u + j, 6 * t + i)] = acc[i][j];
+                    }
+                }
             }
         }
         self.chol.copy_from(&self.lambda_inv);
-        for a in 0..m {
+        for a in 0..6 * nt {
             self.chol[(a, a)] += self.damping;
         }
         self.min_pivot = cholesky_in_place(&mut self.chol)?;
         invert_from_cholesky(&self.chol, &mut self.lambda);
-        // J̄ = L⁻¹ D^{-½} (Y Λ), column by column.
-        for c in 0..m {
-            let out = column_mut(&mut self.jbar, c);
-            out.fill(0.0);
-            for r in 0..m {
-                axpy(self.lambda[(r, c)], column(&self.y, r), out);
+        for t in 0..nt {
+            for u in 0..nt {
+                let blk = &mut self.lambda_blocks[t * nt + u];
+                for i in 0..6 {
+                    for j in 0..6 {
+                        blk[i][j] = self.lambda[(6 * t + i, 6 * u + j)];
+                    }
+                }
             }
-            for (x, d) in out.iter_mut().zip(&factor.d) {
-                *x /= d.sqrt();
-            }
-            solve_l(model, factor, out);
         }
-        // N = 1 − Jᵀ J̄ᵀ: column b is e_b − Σ_r J̄[b, r] Jᵀ[:, r].
+
+        // J̄ᵀ = Λ W D^{-½} L⁻ᵀ: block products, then root to leaves.
+        let z = blocks_mut(&mut self.jbar_t);
+        for k in 0..nv {
+            let s = inv_sqrt_d(k);
+            for t in 0..nt {
+                let mut out = [0.0; 6];
+                for u in 0..nt {
+                    if self.in_support[k * nt + u] {
+                        let (blk, x) = (&self.lambda_blocks[t * nt + u], &w[k * nt + u]);
+                        for i in 0..6 {
+                            out[i] += blk[i][0] * x[0] + blk[i][1] * x[1] + blk[i][2] * x[2]
+                                + blk[i][3] * x[3] + blk[i][4] * x[4] + blk[i][5] * x[5];
+                        }
+                    }
+                }
+                scale6(s, &mut out);
+                z[k * nt + t] = out;
+            }
+        }
+        for k in 0..nv {
+            for (&a, l) in anc[start[k]..start[k + 1]].iter().zip(&factor.l[start[k]..start[k + 1]]) {
+                for t in 0..nt {
+                    let za = z[a * nt + t];
+                    axpy6(-l, &za, &mut z[k * nt + t]);
+                }
+            }
+        }
+
+        // N = 1 − Jᵀ J̄ᵀ: N[a, b] = δ_ab − Σ_t J[t, a] · J̄ᵀ[t, b], a over task t's support.
+        let j = blocks(&self.jacobian);
+        let z = blocks(&self.jbar_t);
+        self.null_projector.fill_with_identity();
+        let n = self.null_projector.as_mut_slice();
         for b in 0..nv {
-            let n_b = column_mut(&mut self.null_projector, b);
-            n_b.fill(0.0);
-            n_b[b] = 1.0;
-            for r in 0..m {
-                axpy(-self.jbar[(b, r)], column(&self.jt, r), n_b);
+            let n_b = &mut n[b * nv..(b + 1) * nv];
+            for (t, support) in self.support.iter().enumerate() {
+                let zb = &z[b * nt + t];
+                for &a in support {
+                    n_b[a] -= dot6(&j[a * nt + t], zb);
+                }
             }
         }
         Ok(())
     }
 }
 
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+type Block = [f64; 6];
+
+/// The column-major `6T × nv` matrix as blocks `[t, k]` at index `k T + t`.
+fn blocks(m: &DMatrix<f64>) -> &[Block] {
+    m.as_slice().as_chunks::<6>().0
 }
 
-/// `y += alpha x`.
-#[inline]
-fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
-    for (yi, xi) in y.iter_mut().zip(x) {
-        *yi += alpha * xi;
+fn blocks_mut(m: &mut DMatrix<f64>) -> &mut [Block] {
+    m.as_mut_slice().as_chunks_mut::<6>().0
+}
+
+#[inline(always)]
+fn axpy6(alpha: f64, x: &Block, y: &mut Block) {
+    for i in 0..6 {
+        y[i] += alpha * x[i];
     }
+}
+
+#[inline(always)]
+fn scale6(alpha: f64, y: &mut Block) {
+    for v in y.iter_mut() {
+        *v *= alpha;
+    }
+}
+
+#[inline(always)]
+fn dot6(x: &Block, y: &Block) -> f64 {
+    x[0] * y[0] + x[1] * y[1] + x[2] * y[2] + x[3] * y[3] + x[4] * y[4] + x[5] * y[5]
 }
 
 /// Lower Cholesky factor in place (upper triangle left as is); returns the smallest pivot.
@@ -178,7 +270,7 @@ fn cholesky_in_place(a: &mut DMatrix<f64>) -> Result<f64> {
 fn invert_from_cholesky(l: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = l.nrows();
     for c in 0..n {
-        let x = column_mut(out, c);
+        let x = &mut out.as_mut_slice()[c * n..(c + 1) * n];
         for (i, xi) in x.iter_mut().enumerate() {
             *xi = if i == c { 1.0 } else { 0.0 };
         }
@@ -199,14 +291,3 @@ fn invert_from_cholesky(l: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     }
 }
 
-/// Column `c` of a column-major matrix as a slice.
-fn column(m: &DMatrix<f64>, c: usize) -> &[f64] {
-    let n = m.nrows();
-    &m.as_slice()[c * n..(c + 1) * n]
-}
-
-/// Column `c` of a column-major matrix as a mutable slice.
-fn column_mut(m: &mut DMatrix<f64>, c: usize) -> &mut [f64] {
-    let n = m.nrows();
-    &mut m.as_mut_slice()[c * n..(c + 1) * n]
-}

@@ -29,6 +29,34 @@ impl Inertia {
         Self::from_parts(mass, com * mass, i_com - c * c * mass)
     }
 
+    /// The inertia of a body of mass `m` with centre of mass `com` and rotational inertia `i_com`
+    /// about it (both in body axes), the body placed at `x`: expressed in the frame `x` maps into.
+    /// Cheaper than `x.act_inertia(..)`: `R I_c Rᵀ` is formed as a symmetric product and the
+    /// parallel-axis term `m (|c|² 1 − c cᵀ)` from the placed centre of mass.
+    #[inline]
+    pub fn placed(m: f64, com: &Vector3<f64>, i_com: &Matrix3<f64>, x: &super::Se3) -> Inertia {
+        let r = &x.rot;
+        let c = r * com + x.trans;
+        let t = r * i_com;
+        let e = |a: usize, b: usize| t[(a, 0)] * r[(b, 0)] + t[(a, 1)] * r[(b, 1)] + t[(a, 2)] * r[(b, 2)];
+        let (xx, yy, zz, xy, xz, yz) = (e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2));
+        let h = c * m;
+        let c2 = c.norm_squared();
+        let (pxy, pxz, pyz) = (xy - h.x * c.y, xz - h.x * c.z, yz - h.y * c.z);
+        let i_o = Matrix3::new(
+            xx + m * c2 - h.x * c.x,
+            pxy,
+            pxz,
+            pxy,
+            yy + m * c2 - h.y * c.y,
+            pyz,
+            pxz,
+            pyz,
+            zz + m * c2 - h.z * c.z,
+        );
+        Inertia::from_parts(m, h, i_o)
+    }
+
     /// Centre of mass in the frame; the origin for a massless body.
     pub fn com(&self) -> Vector3<f64> {
         if self.mass > 0.0 {
