@@ -132,17 +132,75 @@ fn xml_syntax_error_reports_the_line() {
 }
 
 #[test]
-fn well_formed_but_invalid_urdf_is_a_urdf_error() {
-    // A <joint> without <parent>: well-formed XML, refused by urdf-rs.
+fn joint_without_parent_names_the_joint_and_line() {
+    // A <joint> without <parent>: well-formed XML, caught by the importer's own scan.
     let text = robot(&[
         link("a", 1.0, 1.0, 1.0, 1.0),
         link("b", 1.0, 1.0, 1.0, 1.0),
         r#"<joint name="orphan" type="revolute"><child link="b"/><axis xyz="0 0 1"/></joint>"#.to_string(),
     ]);
+    let line = 1 + text.lines().position(|l| l.contains("orphan")).unwrap();
     let e = parse_err(&text);
-    assert!(matches!(&e, IoError::Urdf { path, message } if path == ORIGIN && message.contains("parent")), "{e:?}");
-    // urdf-rs's message ("missing field `parent`") does not name the joint; see the report.
-    assert_message(&e, &["not a valid URDF", "parent"]);
+    assert!(
+        matches!(&e, IoError::InvalidElement { path, line: l, element, message }
+            if path == ORIGIN && *l == line && element == "joint 'orphan'" && message.contains("<parent>")),
+        "{e:?}"
+    );
+    assert_message(&e, &["orphan", "<parent>", &format!("{ORIGIN}:{line}:")]);
+}
+
+#[test]
+fn unknown_joint_type_names_the_joint() {
+    let text = robot(&[link("a", 1.0, 1.0, 1.0, 1.0), link("b", 1.0, 1.0, 1.0, 1.0), joint("ballish", "ball", "a", "b")]);
+    let e = parse_err(&text);
+    assert!(matches!(&e, IoError::InvalidElement { element, message, .. } if element == "joint 'ballish'" && message.contains("'ball'")), "{e:?}");
+    assert_message(&e, &["ballish", "unknown type"]);
+}
+
+#[test]
+fn well_formed_but_invalid_urdf_is_a_urdf_error() {
+    // A link without a name: well-formed XML that urdf-rs refuses.
+    let text = robot(&[r#"<link><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>"#.to_string()]);
+    let e = parse_err(&text);
+    assert!(matches!(&e, IoError::Urdf { path, .. } if path == ORIGIN), "{e:?}");
+    assert_message(&e, &["not a valid URDF"]);
+}
+
+#[test]
+fn truncated_file_reports_the_unclosed_element() {
+    let text = "<robot name=\"r\">\n<link name=\"a\">\n";
+    let e = parse_err(text);
+    assert!(matches!(&e, IoError::Xml { line: 2, message, .. } if message.contains("<link>")), "{e:?}");
+    assert_message(&e, &[&format!("{ORIGIN}:2:"), "not closed"]);
+}
+
+#[test]
+fn empty_robot_has_no_links() {
+    for text in [r#"<robot name="r"/>"#, r#"<robot name="r"></robot>"#] {
+        let e = parse_err(text);
+        assert!(matches!(&e, IoError::NoLinks { path } if path == ORIGIN), "{e:?}");
+        assert_message(&e, &["no links"]);
+    }
+}
+
+#[test]
+fn duplicate_joint_names_are_refused() {
+    // Two fixed joints would otherwise merge away silently.
+    let text = robot(&[
+        link("a", 1.0, 1.0, 1.0, 1.0),
+        link("b", 1.0, 1.0, 1.0, 1.0),
+        link("c", 1.0, 1.0, 1.0, 1.0),
+        joint("j", "fixed", "a", "b"),
+        joint("j", "fixed", "b", "c"),
+    ]);
+    let e = parse_err(&text);
+    assert!(matches!(&e, IoError::DuplicateJoint { joint, .. } if joint == "j"), "{e:?}");
+    assert_message(&e, &["'j'", "twice"]);
+    // The root joint's name is taken.
+    let text = robot(&[link("a", 1.0, 1.0, 1.0, 1.0), link("b", 1.0, 1.0, 1.0, 1.0), joint("root_joint", "revolute", "a", "b")]);
+    let e = parse_err(&text);
+    assert!(matches!(&e, IoError::DuplicateJoint { joint, .. } if joint == "root_joint"), "{e:?}");
+    assert_message(&e, &["reserved for the root joint"]);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -14,6 +14,12 @@ pub enum IoError {
     Xml { path: String, line: usize, message: String },
     #[error("{path}: not a valid URDF: {message}")]
     Urdf { path: String, message: String },
+    #[error("{path}:{line}: {element}: {message}")]
+    InvalidElement { path: String, line: usize, element: String, message: String },
+    #[error("{path}: the robot has no links")]
+    NoLinks { path: String },
+    #[error("{path}: joint '{joint}' is defined twice{}", if joint == crate::urdf::ROOT_JOINT_NAME { " (that name is reserved for the root joint)" } else { "" })]
+    DuplicateJoint { path: String, joint: String },
     #[error("{path}: link '{link}' is defined twice")]
     DuplicateLink { path: String, link: String },
     #[error("{path}: joint '{joint}' names parent link '{link}', which is not defined")]
@@ -26,7 +32,7 @@ pub enum IoError {
     Cycle { path: String, link: String },
     #[error("{path}: several root links ({}): a model has exactly one link that is no joint's child", roots.join(", "))]
     SeveralRoots { path: String, roots: Vec<String> },
-    #[error("{path}: link '{link}': mass {mass} is not positive")]
+    #[error("{path}: link '{link}': mass {mass} is not positive (only an all-zero <inertial> marks a massless link)")]
     NonPositiveMass { path: String, link: String, mass: f64 },
     #[error("{path}: link '{link}': {reason}")]
     BadInertia { path: String, link: String, reason: String },

@@ -48,8 +48,15 @@ pub fn parse_urdf(text: &str, root: RootJoint, origin: &str) -> Result<Model, Io
             return Err(IoError::DuplicateLink { path: path(), link: l.name.clone() });
         }
     }
+    if robot.links.is_empty() {
+        return Err(IoError::NoLinks { path: path() });
+    }
+    let mut joint_names: HashSet<&str> = HashSet::from([ROOT_JOINT_NAME]);
     let mut parent_joint: HashMap<&str, &urdf_rs::Joint> = HashMap::new();
     for j in &robot.joints {
+        if !joint_names.insert(j.name.as_str()) {
+            return Err(IoError::DuplicateJoint { path: path(), joint: j.name.clone() });
+        }
         if !links.contains_key(j.parent.link.as_str()) {
             return Err(IoError::MissingParentLink { path: path(), joint: j.name.clone(), link: j.parent.link.clone() });
         }
@@ -70,10 +77,7 @@ pub fn parse_urdf(text: &str, root: RootJoint, origin: &str) -> Result<Model, Io
         robot.links.iter().map(|l| l.name.as_str()).filter(|n| !parent_joint.contains_key(n)).collect();
     let root_link = match roots.as_slice() {
         [one] => *one,
-        [] => {
-            let link = robot.links.first().map(|l| l.name.clone()).unwrap_or_default();
-            return Err(IoError::Cycle { path: path(), link });
-        }
+        [] => return Err(IoError::Cycle { path: path(), link: robot.links[0].name.clone() }),
         many => return Err(IoError::SeveralRoots { path: path(), roots: many.iter().map(|s| s.to_string()).collect() }),
     };
 
@@ -158,34 +162,123 @@ fn link_inertia(link: &urdf_rs::Link, with_inertial: &HashSet<String>, origin: &
     Ok(y)
 }
 
-/// Checks the text is well-formed XML (reporting the line of the first error) and returns the
-/// names of the links that declare an `<inertial>` element.
+/// Checks the text is well-formed XML (reporting the line of the first error, unclosed elements
+/// included), that every `<joint>` has a name, a known type, a parent and a child (reported with
+/// the joint's name and line, which urdf-rs's own messages lack), and returns the names of the
+/// links that declare an `<inertial>` element.
 fn scan_xml(text: &str, origin: &str) -> Result<HashSet<String>, IoError> {
+    const JOINT_TYPES: [&str; 7] = ["revolute", "continuous", "prismatic", "fixed", "floating", "planar", "spherical"];
     let mut reader = quick_xml::Reader::from_str(text);
     let mut with_inertial = HashSet::new();
     let mut current_link: Option<String> = None;
+    let mut joint: Option<OpenJoint> = None;
+    let mut open: Vec<(String, usize)> = Vec::new();
     let line_of = |offset: u64| 1 + text.as_bytes()[..(offset as usize).min(text.len())].iter().filter(|&&c| c == b'\n').count();
-    let xml_error = |offset: u64, message: String| IoError::Xml { path: origin.into(), line: line_of(offset), message };
+    let xml_error = |line: usize, message: String| IoError::Xml { path: origin.into(), line, message };
+    let attr = |e: &quick_xml::events::BytesStart, key: &str| {
+        e.try_get_attribute(key).ok().flatten().and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()))
+    };
     loop {
-        let event = reader.read_event().map_err(|e| xml_error(reader.error_position(), e.to_string()))?;
-        match event {
-            // A self-closing <link/> has no children, so only an opening tag starts a scope.
-            Event::Start(e) if e.name().as_ref() == b"link" => {
-                current_link = e
-                    .try_get_attribute("name")
-                    .ok()
-                    .flatten()
-                    .and_then(|a| a.unescape_value().ok().map(|v| v.into_owned()));
-            }
-            Event::Start(e) | Event::Empty(e) if e.name().as_ref() == b"inertial" => {
-                if let Some(l) = &current_link {
-                    with_inertial.insert(l.clone());
+        let start_offset = reader.buffer_position();
+        let event = reader.read_event().map_err(|e| xml_error(line_of(reader.error_position()), e.to_string()))?;
+        // Whitespace between tags comes as its own text event, so a tag starts at `start_offset`.
+        let line = line_of(start_offset);
+        let (e, is_start) = match &event {
+            Event::Start(e) => (Some(e), true),
+            Event::Empty(e) => (Some(e), false),
+            _ => (None, false),
+        };
+        if let Some(e) = e {
+            let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+            match name.as_str() {
+                "link" if is_start => current_link = attr(e, "name"),
+                "inertial" => {
+                    if let Some(l) = &current_link {
+                        with_inertial.insert(l.clone());
+                    }
                 }
+                // <joint> elements inside <transmission> are references, not joints.
+                "joint" if !open.iter().any(|(n, _)| n == "transmission") => {
+                    let jname = attr(e, "name");
+                    let element = || format!("joint '{}'", jname.clone().unwrap_or_default());
+                    let invalid = |message: String| IoError::InvalidElement { path: origin.into(), line, element: element(), message };
+                    if jname.is_none() {
+                        return Err(invalid("has no name attribute".into()));
+                    }
+                    match attr(e, "type") {
+                        None => return Err(invalid("has no type attribute".into())),
+                        Some(t) if !JOINT_TYPES.contains(&t.as_str()) => {
+                            return Err(invalid(format!("unknown type '{t}' (URDF joint types: {})", JOINT_TYPES.join(", "))))
+                        }
+                        _ => {}
+                    }
+                    let j = OpenJoint { name: jname, line, has_parent: false, has_child: false };
+                    if is_start {
+                        joint = Some(j);
+                    } else {
+                        return Err(missing_parent_or_child(&j, origin));
+                    }
+                }
+                "parent" | "child" => {
+                    if let (Some(j), Some("joint")) = (joint.as_mut(), open.last().map(|(n, _)| n.as_str())) {
+                        if name == "parent" {
+                            j.has_parent = true;
+                        } else {
+                            j.has_child = true;
+                        }
+                    }
+                }
+                _ => {}
             }
-            Event::End(e) if e.name().as_ref() == b"link" => current_link = None,
-            Event::Eof => break,
+            if is_start {
+                open.push((name, line));
+            }
+        }
+        match &event {
+            Event::End(e) => {
+                let name = e.name();
+                if name.as_ref() == b"link" {
+                    current_link = None;
+                }
+                if name.as_ref() == b"joint" {
+                    if let Some(j) = joint.take() {
+                        if !(j.has_parent && j.has_child) {
+                            return Err(missing_parent_or_child(&j, origin));
+                        }
+                    }
+                }
+                open.pop();
+            }
+            Event::Eof => {
+                if let Some((name, line)) = open.last() {
+                    return Err(xml_error(*line, format!("<{name}> is not closed before the end of the file")));
+                }
+                break;
+            }
             _ => {}
         }
     }
     Ok(with_inertial)
+}
+
+/// A `<joint>` element being read by `scan_xml`.
+struct OpenJoint {
+    name: Option<String>,
+    line: usize,
+    has_parent: bool,
+    has_child: bool,
+}
+
+fn missing_parent_or_child(j: &OpenJoint, origin: &str) -> IoError {
+    let missing: Vec<&str> = [("<parent>", j.has_parent), ("<child>", j.has_child)]
+        .iter()
+        .filter(|(_, has)| !has)
+        .map(|(n, _)| *n)
+        .collect();
+    IoError::InvalidElement {
+        path: origin.into(),
+        line: j.line,
+        element: format!("joint '{}'", j.name.clone().unwrap_or_default()),
+        message: format!("has no {}", missing.join(" and no ")),
+    }
 }
