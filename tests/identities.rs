@@ -272,6 +272,11 @@ fn task_space_inertia_and_null_space_projector() {
             let foot_acc = j * &m_inv * (&task.null_projector * &tau);
             let scale = (j * &m_inv * &tau).amax();
             assert!(foot_acc.amax() < 1e-10 * scale.max(1.0), "{name}: J M⁻¹ N τ = {:e}", foot_acc.amax());
+            // Applying N without forming it gives the same torques.
+            let mut projected = vec![0.0; model.nv()];
+            task.project_null_space(tau.as_slice(), &mut projected).unwrap();
+            let e = rel_err(&projected, (&task.null_projector * &tau).as_slice());
+            assert!(e < 1e-12, "{name}: project_null_space vs N τ relative {e:e}");
             // Bias rows equal the frames' J̇ v.
             for (t, f) in frames.iter().enumerate() {
                 let b = get_frame_bias_acceleration(&model, &data, *f, ReferenceFrame::LocalWorldAligned).unwrap().to_vector();

@@ -7,6 +7,7 @@
 //! blocks (one per task and dof), so the solves and products are fixed-size and skip the blocks
 //! that the tree makes zero.
 
+use crate::cholesky::TreeFactor;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::frames::{get_frame_bias_acceleration, write_frame_jacobian, ReferenceFrame};
@@ -98,84 +99,102 @@ impl TaskSpace {
     /// Internally every m × nv matrix is seen as 6-row blocks `[task t, dof k]` (index `k T + t`),
     /// and blocks off a task's support are known to be zero and skipped.
     pub fn update(&mut self, model: &Model, data: &Data) -> Result<()> {
-        let (nt, nv) = (self.frames.len(), model.nv());
+        self.stack_jacobians(model, data)?;
+        self.whiten(model, &data.mass_factor);
+        self.inverse_inertia();
+        self.chol.copy_from(&self.lambda_inv);
+        for a in 0..self.dim() {
+            self.chol[(a, a)] += self.damping;
+        }
+        self.min_pivot = cholesky_in_place(&mut self.chol)?;
+        invert_from_cholesky(&self.chol, &mut self.lambda);
+        self.generalised_inverse(model, &data.mass_factor);
+        self.null_space(model);
+        Ok(())
+    }
+
+    /// J and J̇ v of every task frame.
+    fn stack_jacobians(&mut self, model: &Model, data: &Data) -> Result<()> {
         for (t, &f) in self.frames.iter().enumerate() {
             write_frame_jacobian(model, data, f, ReferenceFrame::LocalWorldAligned, &mut self.jacobian, 6 * t)?;
             let b = get_frame_bias_acceleration(model, data, f, ReferenceFrame::LocalWorldAligned)?;
             self.bias.rows_mut(6 * t, 6).copy_from(&b.to_vector());
         }
-        let factor = &data.mass_factor;
-        let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);
-        let inv_sqrt_d = |k: usize| 1.0 / factor.d[k].sqrt();
+        Ok(())
+    }
 
-        // W = J L⁻¹ D^{-½}: leaves to root, each block pushed to the dof's ancestors.
+    /// `W = J L⁻¹ D^{-½}`: leaves to root, each block pushed to the dof's ancestors.
+    fn whiten(&mut self, model: &Model, factor: &TreeFactor) {
+        let nt = self.frames.len();
+        let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);
         self.w.copy_from(&self.jacobian);
         let w = blocks_mut(&mut self.w);
-        for k in (0..nv).rev() {
+        for k in (0..model.nv()).rev() {
+            let range = start[k]..start[k + 1];
             for t in 0..nt {
                 if !self.in_support[k * nt + t] {
                     continue;
                 }
                 let wk = w[k * nt + t];
-                for (&a, l) in anc[start[k]..start[k + 1]].iter().zip(&factor.l[start[k]..start[k + 1]]) {
+                for (&a, l) in anc[range.clone()].iter().zip(&factor.l[range.clone()]) {
                     axpy6(-l, &wk, &mut w[a * nt + t]);
                 }
-                scale6(inv_sqrt_d(k), &mut w[k * nt + t]);
+                scale6(1.0 / factor.d[k].sqrt(), &mut w[k * nt + t]);
             }
         }
-        let w = blocks(&self.w);
+    }
 
-        // J M⁻¹ Jᵀ = W Wᵀ, by 6 × 6 blocks over the dofs both tasks share.
+    /// `J M⁻¹ Jᵀ = W Wᵀ`, by 6 × 6 blocks over the dofs both tasks share.
+    fn inverse_inertia(&mut self) {
+        let nt = self.frames.len();
+        let w = blocks(&self.w);
         for t in 0..nt {
             for u in t..nt {
                 let mut acc = [[0.0; 6]; 6];
-                for k in 0..nv {
+                for k in 0..self.w.ncols() {
                     if self.in_support[k * nt + t] && self.in_support[k * nt + u] {
                         let (x, y) = (&w[k * nt + t], &w[k * nt + u]);
-                        for i in 0..6 {
-                            for j in 0..6 {
-                                acc[i][j] += x[i] * y[j];
-                            }
+                        for (row, xi) in acc.iter_mut().zip(x) {
+                            axpy6(*xi, y, row);
                         }
                     }
                 }
-                for i in 0..6 {
-                    for j in 0..6 {
-                        self.lambda_inv[(6 * t + i, 6 * u + j)] = acc[i][j];
-                        self.lambda_inv[(6 * u + j, 6 * t + i)] = acc[i][j];
+                for (i, row) in acc.iter().enumerate() {
+                    for (j, v) in row.iter().enumerate() {
+                        self.lambda_inv[(6 * t + i, 6 * u + j)] = *v;
+                        self.lambda_inv[(6 * u + j, 6 * t + i)] = *v;
                     }
                 }
             }
         }
-        self.chol.copy_from(&self.lambda_inv);
-        for a in 0..6 * nt {
-            self.chol[(a, a)] += self.damping;
-        }
-        self.min_pivot = cholesky_in_place(&mut self.chol)?;
-        invert_from_cholesky(&self.chol, &mut self.lambda);
+    }
+
+    /// `J̄ᵀ = Λ W D^{-½} L⁻ᵀ`: 6 × 6 block products, then root to leaves.
+    fn generalised_inverse(&mut self, model: &Model, factor: &TreeFactor) {
+        let nt = self.frames.len();
+        let m = self.dim();
         for t in 0..nt {
             for u in 0..nt {
                 let blk = &mut self.lambda_blocks[t * nt + u];
-                for i in 0..6 {
-                    for j in 0..6 {
-                        blk[i][j] = self.lambda[(6 * t + i, 6 * u + j)];
+                let cols = &self.lambda.as_slice()[6 * u * m..6 * (u + 1) * m];
+                for (j, col) in cols.chunks_exact(m).enumerate() {
+                    for (i, row) in blk.iter_mut().enumerate() {
+                        row[j] = col[6 * t + i];
                     }
                 }
             }
         }
-
-        // J̄ᵀ = Λ W D^{-½} L⁻ᵀ: block products, then root to leaves.
+        let w = blocks(&self.w);
         let z = blocks_mut(&mut self.jbar_t);
-        for k in 0..nv {
-            let s = inv_sqrt_d(k);
+        for k in 0..model.nv() {
+            let s = 1.0 / factor.d[k].sqrt();
             for t in 0..nt {
                 let mut out = [0.0; 6];
                 for u in 0..nt {
                     if self.in_support[k * nt + u] {
                         let (blk, x) = (&self.lambda_blocks[t * nt + u], &w[k * nt + u]);
-                        for i in 0..6 {
-                            out[i] += blk[i][0] * x[0] + blk[i][1] * x[1] + blk[i][2] * x[2]
-                                + blk[i][3] * x[3] + blk[i][4] * x[4] + blk[i][5] * x[5];
+                        for (o, row) in out.iter_mut().zip(blk) {
+                            *o += dot6(row, x);
                         }
                     }
                 }
@@ -183,22 +202,28 @@ impl TaskSpace {
                 z[k * nt + t] = out;
             }
         }
-        for k in 0..nv {
-            for (&a, l) in anc[start[k]..start[k + 1]].iter().zip(&factor.l[start[k]..start[k + 1]]) {
+        let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);
+        for k in 0..model.nv() {
+            let range = start[k]..start[k + 1];
+            for (&a, l) in anc[range.clone()].iter().zip(&factor.l[range]) {
                 for t in 0..nt {
                     let za = z[a * nt + t];
                     axpy6(-l, &za, &mut z[k * nt + t]);
                 }
             }
         }
+    }
 
-        // N = 1 − Jᵀ J̄ᵀ: N[a, b] = δ_ab − Σ_t J[t, a] · J̄ᵀ[t, b], a over task t's support.
+    /// `N = 1 − Jᵀ J̄ᵀ`: `N[a, b] = δ_ab − Σ_t J[t, a] · J̄ᵀ[t, b]`, a over task t's support.
+    fn null_space(&mut self, model: &Model) {
+        let (nt, nv) = (self.frames.len(), model.nv());
         let j = blocks(&self.jacobian);
         let z = blocks(&self.jbar_t);
-        self.null_projector.fill_with_identity();
         let n = self.null_projector.as_mut_slice();
+        n.fill(0.0);
         for b in 0..nv {
             let n_b = &mut n[b * nv..(b + 1) * nv];
+            n_b[b] = 1.0;
             for (t, support) in self.support.iter().enumerate() {
                 let zb = &z[b * nt + t];
                 for &a in support {
@@ -206,9 +231,38 @@ impl TaskSpace {
                 }
             }
         }
+    }
+
+    /// `out = N τ = τ − Jᵀ (J̄ᵀ τ)` without forming N (O(m·nv) instead of O(m·nv²)); valid after
+    /// `update`.
+    pub fn project_null_space(&self, tau: &[f64], out: &mut [f64]) -> Result<()> {
+        let (m, nv) = (self.dim(), self.jacobian.ncols());
+        for (what, len) in [("tau", tau.len()), ("output", out.len())] {
+            if len != nv {
+                return Err(Error::WrongLength { what, expected: nv, got: len });
+            }
+        }
+        let mut y = [0.0; 6 * MAX_PROJECTION_TASKS];
+        let y = &mut y[..m.min(6 * MAX_PROJECTION_TASKS)];
+        if m > 6 * MAX_PROJECTION_TASKS {
+            return Err(Error::WrongLength { what: "tasks for project_null_space (at most 8 frames)", expected: MAX_PROJECTION_TASKS, got: m / 6 });
+        }
+        let z = self.jbar_t.as_slice();
+        for (k, &tk) in tau.iter().enumerate() {
+            for (yr, zr) in y.iter_mut().zip(&z[k * m..(k + 1) * m]) {
+                *yr += zr * tk;
+            }
+        }
+        let j = self.jacobian.as_slice();
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = tau[k] - j[k * m..(k + 1) * m].iter().zip(y.iter()).map(|(a, b)| a * b).sum::<f64>();
+        }
         Ok(())
     }
 }
+
+/// Task frames `project_null_space` handles with its stack buffer.
+const MAX_PROJECTION_TASKS: usize = 8;
 
 type Block = [f64; 6];
 
@@ -225,6 +279,14 @@ fn blocks_mut(m: &mut DMatrix<f64>) -> &mut [Block] {
 fn axpy6(alpha: f64, x: &Block, y: &mut Block) {
     for i in 0..6 {
         y[i] += alpha * x[i];
+    }
+}
+
+/// `y += alpha x`.
+#[inline]
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
     }
 }
 
@@ -266,28 +328,27 @@ fn cholesky_in_place(a: &mut DMatrix<f64>) -> Result<f64> {
     Ok(min_pivot)
 }
 
-/// `out = (L Lᵀ)⁻¹` from the lower factor `l`, column by column.
+/// `out = (L Lᵀ)⁻¹` from the lower factor `l`, column by column, each solve running over
+/// contiguous columns of L (column-oriented forward substitution, dot products backward).
 fn invert_from_cholesky(l: &DMatrix<f64>, out: &mut DMatrix<f64>) {
     let n = l.nrows();
+    let ls = l.as_slice();
     for c in 0..n {
         let x = &mut out.as_mut_slice()[c * n..(c + 1) * n];
-        for (i, xi) in x.iter_mut().enumerate() {
-            *xi = if i == c { 1.0 } else { 0.0 };
+        x.fill(0.0);
+        x[c] = 1.0;
+        // L y = e_c: y is zero above c.
+        for i in c..n {
+            let col = &ls[i * n..(i + 1) * n];
+            x[i] /= col[i];
+            let xi = x[i];
+            axpy(-xi, &col[i + 1..], &mut x[i + 1..]);
         }
-        for i in 0..n {
-            let mut s = x[i];
-            for k in 0..i {
-                s -= l[(i, k)] * x[k];
-            }
-            x[i] = s / l[(i, i)];
-        }
+        // Lᵀ x = y.
         for i in (0..n).rev() {
-            let mut s = x[i];
-            for k in i + 1..n {
-                s -= l[(k, i)] * x[k];
-            }
-            x[i] = s / l[(i, i)];
+            let col = &ls[i * n..(i + 1) * n];
+            let s: f64 = col[i + 1..].iter().zip(&x[i + 1..]).map(|(a, b)| a * b).sum();
+            x[i] = (x[i] - s) / col[i];
         }
     }
 }
-

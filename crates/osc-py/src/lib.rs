@@ -1,0 +1,36 @@
+//! # osc-py
+//!
+//! The compiled module `osc_gait._osc` behind the Python package `osc_gait` (see
+//! `python/osc_gait/`). A thin layer: numpy arrays in and out, one Rust call per function with
+//! the GIL released, every Rust error raised as a class of the `osc_gait.OscError` hierarchy.
+//! Built by maturin (`pip install ./crates/osc-py`); not a default workspace member, so plain
+//! `cargo test` needs no Python.
+
+mod arrays;
+mod errors;
+mod functions;
+mod model;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _osc(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<model::PyModel>()?;
+    m.add_class::<model::PyData>()?;
+    m.add_function(wrap_pyfunction!(functions::crba, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::nonlinear_effects, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::gravity_torques, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::rnea, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::forward_dynamics, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::frame_placement, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::frame_jacobian, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::frame_velocity, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::frame_bias_acceleration, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::center_of_mass, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::kinetic_energy, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::potential_energy, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::integrate, m)?)?;
+    m.add_function(wrap_pyfunction!(functions::difference, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Sets up and runs the main job on the default model: builds and runs the Rust example (gait20's
+# mass matrix, bias forces and a timing), installs the Python package osc_gait into .venv and runs
+# its example. Needs only a Rust toolchain and Python >= 3.11 with pip.
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo"
+if [ -z "${OSC_SHARED:-}" ] && [ -d "$repo/../shared" ]; then
+    OSC_SHARED="$(cd "$repo/../shared" && pwd)"
+    export OSC_SHARED
+fi
+echo "== Rust example"
+cargo run --locked --release --example gait20_mass_matrix
+echo "== Python package into $repo/.venv"
+[ -x "$repo/.venv/bin/python" ] || python3 -m venv "$repo/.venv"
+"$repo/.venv/bin/python" -m pip install --disable-pip-version-check --progress-bar off --quiet "$repo/crates/osc-py"
+echo "== Python example"
+"$repo/.venv/bin/python" "$repo/examples/python/mass_matrix.py"
