@@ -10,6 +10,7 @@ use std::path::PathBuf;
 
 fn shared_dir() -> Option<PathBuf> {
     let dir = std::env::var_os("OSC_SHARED")
+        .filter(|s| !s.is_empty())
         .map(PathBuf::from)
         .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared"));
     dir.is_dir().then_some(dir)

@@ -18,9 +18,18 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         Some(p) => PathBuf::from(p),
         None => {
             let shared = std::env::var_os("OSC_SHARED")
+                .filter(|s| !s.is_empty())
                 .map(PathBuf::from)
                 .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared"));
-            shared.join("models").join("gait20.urdf")
+            let path = shared.join("models").join("gait20.urdf");
+            if !path.exists() {
+                return Err(format!(
+                    "{} not found: pass a URDF path, or set OSC_SHARED to the folder holding models/gait20.urdf",
+                    path.display()
+                )
+                .into());
+            }
+            path
         }
     };
     let model = load_urdf(&path, RootJoint::FreeFlyer)?;

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 /// The shared data folder: `$OSC_SHARED`, else `../shared` next to the repository.
 /// `None` (with a printed reason) when it is absent, so a user's clone still passes.
 pub fn shared_dir() -> Option<PathBuf> {
-    let dir = match std::env::var_os("OSC_SHARED") {
+    let dir = match std::env::var_os("OSC_SHARED").filter(|s| !s.is_empty()) {
         Some(d) => PathBuf::from(d),
         None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared"),
     };

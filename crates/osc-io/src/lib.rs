@@ -1,8 +1,13 @@
 //! # osc-io
 //!
-//! Model and experiment file import: URDF now (with urdf-rs); OpenSim files come next.
+//! Model and experiment files: URDF (with urdf-rs); OpenSim storage files (.mot/.sto) as
+//! time-series tables, ground-reaction and ExternalLoads files; signal filtering.
 
 pub mod error;
+pub mod external_loads;
+pub mod filter;
+pub mod storage;
+pub mod table;
 pub mod urdf;
 
 pub use error::IoError;
