@@ -84,6 +84,18 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model, feet: [&str; 2]) {
         compute_all_terms(model, &mut data, black_box(&q), black_box(&v)).unwrap();
         task.update(model, &data).unwrap();
     }));
+    let mut projected = TaskSpace::new(model, &frames).unwrap();
+    projected.form_null_projector = false;
+    let tau_j: Vec<f64> = (0..model.nv()).map(|k| (k as f64).cos()).collect();
+    let mut n_tau = vec![0.0; model.nv()];
+    g.bench_function("osc_step_null_space_applied_not_formed", |b| b.iter(|| {
+        compute_all_terms(model, &mut data, black_box(&q), black_box(&v)).unwrap();
+        projected.update(model, &data).unwrap();
+        projected.project_null_space(black_box(&tau_j), &mut n_tau).unwrap();
+    }));
+    g.bench_function("compute_all_terms", |b| b.iter(|| {
+        compute_all_terms(model, &mut data, black_box(&q), black_box(&v)).unwrap();
+    }));
     g.finish();
 }
 

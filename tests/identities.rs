@@ -9,7 +9,8 @@ use osc::core::spatial::{log3, Inertia, Matrix3, Se3};
 use osc::core::{
     compute_all_terms, crba, factorize_mass_matrix, forward_dynamics, frame_jacobian, frame_placement,
     get_frame_bias_acceleration, get_frame_velocity, integrate, kinetic_energy, nonlinear_effects, rnea, Data, FrameId,
-    JointKind, Model, ModelBuilder, ReferenceFrame, Rk4,
+    CoordinateFunction, CoupledJoint, CubicSpline, JointKind, Model, ModelBuilder, ReferenceFrame, Rk4, SplineEnds,
+    TransformAxis,
 };
 
 const SAMPLES: u64 = 6;
@@ -51,6 +52,42 @@ fn hand_built_models() -> Vec<(String, Model)> {
     }
     let _ = parent;
     out.push(("branched".to_string(), b.build().unwrap()));
+
+    // A floating pelvis with OpenSim-style function-coupled joints: a Z-X-Y hip and a knee whose
+    // rotation drives spline translations of the tibia (scaled, as OpenSim scales its knee).
+    let mut b = ModelBuilder::new("coupled_leg");
+    let pelvis = b.add_joint(ModelBuilder::WORLD, "root", JointKind::FreeFlyer, Se3::identity(), body(10.0, [-0.07, 0.0, 0.0], [0.1, 0.09, 0.05])).unwrap();
+    let hip = CoupledJoint::new(
+        "hip",
+        vec!["hip_flexion".into(), "hip_adduction".into(), "hip_rotation".into()],
+        [TransformAxis::identity(Vector3::z(), 0), TransformAxis::identity(Vector3::x(), 1), TransformAxis::identity(Vector3::y(), 2)],
+        [TransformAxis::zero(Vector3::x()), TransformAxis::zero(Vector3::y()), TransformAxis::zero(Vector3::z())],
+        place([0.01, -0.02, 0.03], [0.1, 0.0, -0.2]),
+    )
+    .unwrap();
+    let femur = b.add_joint(pelvis, "hip", JointKind::Coupled(Box::new(hip)), place([-0.07, -0.07, 0.08], [0.0, 0.0, 0.0]), body(8.0, [0.0, -0.17, 0.0], [0.11, 0.03, 0.11])).unwrap();
+    let knots: Vec<f64> = (0..7).map(|k| -2.0 + 0.6 * k as f64).collect();
+    let tx: Vec<f64> = knots.iter().map(|x: &f64| 0.004 * (1.3 * x).sin() - 0.002 * x).collect();
+    let ty: Vec<f64> = knots.iter().map(|x: &f64| -0.40 + 0.01 * x * x).collect();
+    let spline = |y: &[f64], ends| CoordinateFunction::Multiplier {
+        scale: 1.14,
+        inner: Box::new(CoordinateFunction::Spline(CubicSpline::new(&knots, y, ends).unwrap())),
+    };
+    let knee = CoupledJoint::new(
+        "knee",
+        vec!["knee_angle".into()],
+        [TransformAxis::identity(Vector3::z(), 0), TransformAxis::zero(Vector3::x()), TransformAxis::zero(Vector3::y())],
+        [
+            TransformAxis { axis: Vector3::x(), coordinate: Some(0), function: spline(&tx, SplineEnds::Fmm) },
+            TransformAxis { axis: Vector3::y(), coordinate: Some(0), function: spline(&ty, SplineEnds::Natural) },
+            TransformAxis { axis: Vector3::z(), coordinate: Some(0), function: CoordinateFunction::Polynomial(vec![0.001, -0.002, 0.003]) },
+        ],
+        place([0.0, 0.02, 0.0], [0.0, 0.3, 0.0]),
+    )
+    .unwrap();
+    let tibia = b.add_joint(femur, "knee", JointKind::Coupled(Box::new(knee)), Se3::identity(), body(3.5, [0.0, -0.18, 0.0], [0.05, 0.005, 0.05])).unwrap();
+    b.add_frame("shank_marker", tibia, place([0.03, -0.3, 0.02], [0.0, 0.0, 0.0])).unwrap();
+    out.push(("coupled_leg".to_string(), b.build().unwrap()));
 
     // One floating rigid body.
     let mut b = ModelBuilder::new("floating_body");

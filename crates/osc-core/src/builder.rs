@@ -193,6 +193,7 @@ impl ModelBuilder {
             nv,
             dof_parent: Vec::new(),
             dof_joint: Vec::new(),
+            dof_names: Vec::new(),
             dof_ancestors: Vec::new(),
             dof_ancestor_start: Vec::new(),
             last_dof: Vec::new(),
@@ -260,6 +261,19 @@ fn finish_topology(m: &mut Model) -> Result<(), Error> {
         dof_ancestor_start.push(dof_ancestors.len());
     }
     m.dof_ancestors = dof_ancestors;
+    let mut dof_names = Vec::with_capacity(m.nv);
+    for (j, name) in m.joints.iter().zip(&m.joint_names).skip(1) {
+        match &j.kind {
+            JointKind::Coupled(c) => dof_names.extend(c.coordinates.iter().cloned()),
+            JointKind::FreeFlyer => dof_names.extend(["vx", "vy", "vz", "wx", "wy", "wz"].iter().map(|s| format!("{name}_{s}"))),
+            _ => dof_names.extend((0..j.nv).map(|_| name.clone())),
+        }
+    }
+    let mut seen = HashSet::new();
+    if let Some(dup) = dof_names.iter().find(|n| !seen.insert(n.as_str())) {
+        return Err(ModelError::DuplicateName(dup.clone()).into());
+    }
+    m.dof_names = dof_names;
     m.dof_ancestor_start = dof_ancestor_start;
     m.body_com = m.inertias.iter().map(|y| y.com()).collect();
     m.body_i_com = m.inertias.iter().map(|y| y.inertia_at_com()).collect();

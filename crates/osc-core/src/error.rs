@@ -40,6 +40,10 @@ pub enum ModelError {
     InvalidPlacement { joint: String },
     #[error("gravity {0:?} is not finite")]
     InvalidGravity([f64; 3]),
+    #[error("function: {0}")]
+    InvalidFunction(String),
+    #[error("joint '{joint}': {reason}")]
+    InvalidCoupledJoint { joint: String, reason: String },
     #[error("joint order invariant broken at joint {joint}: {reason}")]
     Order { joint: usize, reason: &'static str },
 }

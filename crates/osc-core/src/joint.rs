@@ -8,6 +8,7 @@
 //! [`JointKind::has_constant_subspace`] and fill `S(q)` and `Ṡ q̇` in [`JointKind::update_subspace`] and [`JointKind::subspace_rate`],
 //! so the algorithms never special-case them.
 
+use crate::coupled_joint::CoupledJoint;
 use crate::spatial::{exp3, log3, skew, Matrix3, Motion, Se3, Vector3};
 use nalgebra::{Quaternion, UnitQuaternion};
 
@@ -25,6 +26,9 @@ pub enum JointKind {
     FreeFlyer,
     /// No dof: welded. Only the builder sees it; building merges the child into its parent.
     Fixed,
+    /// k coordinates driving three rotations and three translations through functions
+    /// (OpenSim's CustomJoint); `q` and `v` are the coordinates and their rates.
+    Coupled(Box<CoupledJoint>),
 }
 
 impl JointKind {
@@ -33,6 +37,7 @@ impl JointKind {
             JointKind::Revolute { .. } | JointKind::Prismatic { .. } => 1,
             JointKind::FreeFlyer => 7,
             JointKind::Fixed => 0,
+            JointKind::Coupled(c) => c.nq(),
         }
     }
 
@@ -41,6 +46,7 @@ impl JointKind {
             JointKind::Revolute { .. } | JointKind::Prismatic { .. } => 1,
             JointKind::FreeFlyer => 6,
             JointKind::Fixed => 0,
+            JointKind::Coupled(c) => c.nq(),
         }
     }
 
@@ -51,12 +57,13 @@ impl JointKind {
             JointKind::Prismatic { .. } => "prismatic",
             JointKind::FreeFlyer => "free_flyer",
             JointKind::Fixed => "fixed",
+            JointKind::Coupled(_) => "coupled",
         }
     }
 
     /// True when `S` does not depend on `q` (then `Ṡ q̇ = 0` and `S` is written once, by `Data::new`).
     pub fn has_constant_subspace(&self) -> bool {
-        true
+        !matches!(self, JointKind::Coupled(_))
     }
 
     /// The joint transform `X_J(q)`: the child body frame in the joint frame.
@@ -67,6 +74,7 @@ impl JointKind {
             JointKind::Prismatic { axis } => Se3::from_translation(axis * q[0]),
             JointKind::FreeFlyer => Se3::new(quaternion_matrix(&q[3..7]), Vector3::new(q[0], q[1], q[2])),
             JointKind::Fixed => Se3::identity(),
+            JointKind::Coupled(c) => c.transform(q),
         }
     }
 
@@ -82,19 +90,26 @@ impl JointKind {
                     *col = Motion::from_slice(&e);
                 }
             }
-            JointKind::Fixed => {}
+            JointKind::Fixed | JointKind::Coupled(_) => {}
         }
     }
 
     /// For kinds with a configuration-dependent subspace: writes `S(q)` (child frame) into `s`.
-    /// The kinds here are constant, so the algorithms never call it for them.
+    /// Constant kinds leave `s` as `Data::new` wrote it.
     #[inline]
-    pub fn update_subspace(&self, _q: &[f64], _s: &mut [Motion]) {}
+    pub fn update_subspace(&self, q: &[f64], s: &mut [Motion]) {
+        if let JointKind::Coupled(c) = self {
+            c.subspace(q, s);
+        }
+    }
 
     /// `Ṡ q̇` in the child frame: zero for constant subspaces.
     #[inline]
-    pub fn subspace_rate(&self, _q: &[f64], _qd: &[f64]) -> Motion {
-        Motion::zero()
+    pub fn subspace_rate(&self, q: &[f64], qd: &[f64]) -> Motion {
+        match self {
+            JointKind::Coupled(c) => c.subspace_rate(q, qd),
+            _ => Motion::zero(),
+        }
     }
 
     /// The neutral configuration (zero, identity quaternion).
@@ -168,9 +183,7 @@ pub(crate) enum JointPath {
     FreeFlyer,
     /// No dof (the universe).
     Fixed,
-    /// Through `JointKind::transform` and the local subspace: the path of configuration-dependent
-    /// joints (OpenSim's function-coupled joints, which the next joint kinds add).
-    #[allow(dead_code)]
+    /// Through `JointKind::transform` and the local subspace: configuration-dependent joints.
     General,
 }
 
@@ -184,6 +197,7 @@ impl JointPath {
             JointKind::Prismatic { axis } => JointPath::Prismatic(*axis),
             JointKind::FreeFlyer => JointPath::FreeFlyer,
             JointKind::Fixed => JointPath::Fixed,
+            JointKind::Coupled(_) => JointPath::General,
         }
     }
 }

@@ -14,12 +14,14 @@ pub mod builder;
 pub(crate) mod check;
 pub mod cholesky;
 pub mod configuration;
+pub mod coupled_joint;
 pub mod crba;
 pub mod data;
 pub mod energy;
 pub mod error;
 pub mod forward_dynamics;
 pub mod frames;
+pub mod function;
 pub mod integration;
 pub mod joint;
 pub mod kinematics;
@@ -42,6 +44,8 @@ pub use frames::{
     get_frame_placement, get_frame_velocity, update_frame_placements, ReferenceFrame,
 };
 pub use integration::Rk4;
+pub use coupled_joint::{CoupledJoint, TransformAxis};
+pub use function::{CoordinateFunction, CubicSpline, SplineEnds};
 pub use joint::JointKind;
 pub use kinematics::{forward_kinematics, forward_kinematics_acceleration, forward_kinematics_velocity};
 pub use model::{Frame, FrameId, JointIndex, JointModel, Model};

@@ -50,6 +50,9 @@ pub struct Model {
     /// `dof_parent[k]`: the nearest dof on the path from dof k to the root (the parent in the
     /// tree expanded to one dof per node), `NO_DOF` at the root. M's sparsity follows it.
     pub(crate) dof_parent: Vec<usize>,
+    /// `dof_names[k]`: the coordinate name of dof k (the joint's own name for 1-dof joints,
+    /// the coordinate names of coupled joints, `<joint>_vx … _wz` for free flyers).
+    pub(crate) dof_names: Vec<String>,
     /// `dof_joint[k]`: the joint owning dof k.
     pub(crate) dof_joint: Vec<JointIndex>,
     /// `last_dof[i]`: the last dof on the path from joint i to the root (`NO_DOF` if none).
@@ -153,6 +156,16 @@ impl Model {
             .position(|n| n == name)
             .filter(|&i| i > 0)
             .ok_or_else(|| Error::UnknownJoint(name.to_string()))
+    }
+
+    /// Names of the dofs in v order (coordinates of an .osim model, joints of a URDF).
+    pub fn dof_names(&self) -> &[String] {
+        &self.dof_names
+    }
+
+    /// The dof (index in v) of a coordinate name.
+    pub fn dof_index(&self, name: &str) -> Result<usize> {
+        self.dof_names.iter().position(|n| n == name).ok_or_else(|| Error::UnknownJoint(name.to_string()))
     }
 
     /// Dof parent array (see the field doc); `NO_DOF` marks the root.

@@ -33,6 +33,9 @@ pub struct TaskSpace {
     pub jbar_t: DMatrix<f64>,
     /// `nv × nv` null-space projector `N = 1 − Jᵀ J̄ᵀ` for joint torques.
     pub null_projector: DMatrix<f64>,
+    /// Whether `update` forms `null_projector` (default true). A controller that only needs `N τ`
+    /// can skip it and call [`TaskSpace::project_null_space`], which is O(m·nv) instead of O(m·nv²).
+    pub form_null_projector: bool,
     /// Damping `δ ≥ 0` added to the diagonal of `J M⁻¹ Jᵀ` before inverting (0: exact).
     pub damping: f64,
     /// Smallest Cholesky pivot of `J M⁻¹ Jᵀ + δ 1` in the last `update` (a conditioning gauge).
@@ -75,6 +78,7 @@ impl TaskSpace {
             lambda: DMatrix::zeros(m, m),
             jbar_t: DMatrix::zeros(m, nv),
             null_projector: DMatrix::zeros(nv, nv),
+            form_null_projector: true,
             damping: 0.0,
             min_pivot: 0.0,
             in_support,
@@ -109,7 +113,9 @@ impl TaskSpace {
         self.min_pivot = cholesky_in_place(&mut self.chol)?;
         invert_from_cholesky(&self.chol, &mut self.lambda);
         self.generalised_inverse(model, &data.mass_factor);
-        self.null_space(model);
+        if self.form_null_projector {
+            self.null_space(model);
+        }
         Ok(())
     }
 
