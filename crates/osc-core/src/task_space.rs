@@ -221,19 +221,21 @@ impl TaskSpace {
     }
 
     /// `N = 1 − Jᵀ J̄ᵀ`: `N[a, b] = δ_ab − Σ_t J[t, a] · J̄ᵀ[t, b]`, a over task t's support.
+    /// The J block is held while b runs, so the inner loop is one 6-dot and a strided store.
     fn null_space(&mut self, model: &Model) {
         let (nt, nv) = (self.frames.len(), model.nv());
         let j = blocks(&self.jacobian);
         let z = blocks(&self.jbar_t);
         let n = self.null_projector.as_mut_slice();
         n.fill(0.0);
-        for b in 0..nv {
-            let n_b = &mut n[b * nv..(b + 1) * nv];
-            n_b[b] = 1.0;
-            for (t, support) in self.support.iter().enumerate() {
-                let zb = &z[b * nt + t];
-                for &a in support {
-                    n_b[a] -= dot6(&j[a * nt + t], zb);
+        for d in 0..nv {
+            n[d * nv + d] = 1.0;
+        }
+        for (t, support) in self.support.iter().enumerate() {
+            for &a in support {
+                let ja = j[a * nt + t];
+                for (n_ab, zb) in n[a..].iter_mut().step_by(nv).zip(z[t..].iter().step_by(nt)) {
+                    *n_ab -= dot6(&ja, zb);
                 }
             }
         }
