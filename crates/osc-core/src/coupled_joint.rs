@@ -102,6 +102,12 @@ impl CoupledJoint {
         Ok(Self { coordinates, rotations: r, translations: t, child_offset, child_offset_inv: child_offset.inverse() })
     }
 
+    /// A joint with no coordinates (every axis constant), for welding a fully locked joint at
+    /// its transform; not a joint of a model.
+    pub fn new_unchecked(rotations: [TransformAxis; 3], translations: [TransformAxis; 3], child_offset: Se3) -> Self {
+        Self { coordinates: Vec::new(), rotations, translations, child_offset, child_offset_inv: child_offset.inverse() }
+    }
+
     pub fn nq(&self) -> usize {
         self.coordinates.len()
     }

@@ -8,6 +8,8 @@ pub mod external_loads;
 pub mod filter;
 pub mod storage;
 pub mod table;
+pub mod osim;
 pub mod urdf;
+pub mod xml_tree;
 
 pub use error::IoError;
