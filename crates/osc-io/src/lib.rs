@@ -6,6 +6,7 @@
 pub mod error;
 pub mod external_loads;
 pub mod filter;
+pub mod inverse_dynamics;
 pub mod storage;
 pub mod table;
 pub mod osim;

@@ -94,7 +94,7 @@ pub fn core_error(py: Python<'_>, e: CoreError) -> PyErr {
     error(py, core_kind(&e), e.to_string())
 }
 
-/// A URDF import error; a missing file also carries `errno` and `filename` like an `OSError`.
+/// A file import error (URDF, storage, ExternalLoads); a missing file also carries `errno` and `filename` like an `OSError`.
 pub fn io_error(py: Python<'_>, e: IoError) -> PyErr {
     let message = e.to_string();
     match &e {
@@ -122,6 +122,26 @@ pub fn io_error(py: Python<'_>, e: IoError) -> PyErr {
         | IoError::NonPositiveMass { .. }
         | IoError::BadInertia { .. }
         | IoError::UnsupportedJoint { .. }
-        | IoError::Model { .. } => error(py, Kind::ModelFile, message),
+        | IoError::Model { .. }
+        | IoError::Write { .. }
+        | IoError::MissingEndHeader { .. }
+        | IoError::HeaderValue { .. }
+        | IoError::HeaderMismatch { .. }
+        | IoError::NoLabels { .. }
+        | IoError::NoTimeColumn { .. }
+        | IoError::DuplicateLabel { .. }
+        | IoError::WrongValueCount { .. }
+        | IoError::BadNumber { .. }
+        | IoError::NonFiniteTime { .. }
+        | IoError::TimeNotIncreasing { .. }
+        | IoError::Table { .. }
+        | IoError::MissingElement { .. }
+        | IoError::NoDataFile { .. }
+        | IoError::MissingForceColumns { .. }
+        | IoError::Osim(_)
+        | IoError::MissingCoordinate { .. }
+        | IoError::NotACoordinate { .. }
+        | IoError::UnknownLoadBody { .. } => error(py, Kind::ModelFile, message),
+        IoError::Processing { .. } => error(py, Kind::Numerical, message),
     }
 }
