@@ -12,7 +12,7 @@ use crate::filter::{opensim::OpenSimIdProcessing, FilterError};
 use crate::osim::{MotionType, OsimModel};
 use crate::table::Table;
 use osc_core::spatial::{Force, Se3, Vector3};
-use osc_core::{forward_kinematics, get_frame_placement, rnea, Data, FrameId, JointIndex};
+use osc_core::{forward_kinematics, get_frame_placement, rnea, CubicSpline, Data, FrameId, JointIndex, SplineEnds};
 
 /// Settings of [`inverse_dynamics`].
 #[derive(Clone, Debug, PartialEq)]
@@ -43,9 +43,9 @@ struct LoadSplines {
     body: FrameId,
     force_frame: Option<FrameId>,
     point_frame: Option<FrameId>,
-    force: Option<[SmoothingSpline; 3]>,
-    point: Option<[SmoothingSpline; 3]>,
-    torque: Option<[SmoothingSpline; 3]>,
+    force: Option<[CubicSpline; 3]>,
+    point: Option<[CubicSpline; 3]>,
+    torque: Option<[CubicSpline; 3]>,
 }
 
 /// Generalized forces of `osim`'s coordinates along `motion` (columns named by coordinate;
@@ -73,11 +73,8 @@ pub fn inverse_dynamics(
         columns.push((col.iter().map(|x| x * scale).collect::<Vec<f64>>(), info.motion));
     }
     let processing = OpenSimIdProcessing::new(motion.time(), settings.lowpass_hz).map_err(|e| filter_err("coordinates", e))?;
-    let splines: Vec<SmoothingSpline> = columns
-        .iter()
-        .zip(model.dof_names())
-        .map(|((x, _), name)| processing.spline(x).map_err(|e| filter_err(name, e)))
-        .collect::<Result<_, _>>()?;
+    let refs: Vec<&[f64]> = columns.iter().map(|(x, _)| x.as_slice()).collect();
+    let splines: Vec<SmoothingSpline> = processing.splines(&refs).map_err(|e| filter_err("coordinates", e))?;
     let (t0, t1) = settings.time_range.unwrap_or((motion.time()[0], motion.time()[motion.nrows() - 1]));
     let times = processing.report_times(t0, t1);
     if times.is_empty() {
@@ -85,7 +82,7 @@ pub fn inverse_dynamics(
     }
 
     let load_splines = match loads {
-        Some(l) => resolve_loads(osim, l)?,
+        Some(l) => resolve_loads(osim, l, (times[0], times[times.len() - 1]))?,
         None => Vec::new(),
     };
 
@@ -125,18 +122,28 @@ pub fn inverse_dynamics(
     Ok(table)
 }
 
-fn resolve_loads(osim: &OsimModel, l: &AppliedLoads) -> Result<Vec<LoadSplines>, IoError> {
+/// Load samples kept beyond the reported times on each side. A natural cubic spline's response to
+/// a change at one knot decays by about 2 − √3 ≈ 0.27 per knot, so beyond this many knots the
+/// cropped spline equals the full one to far below rounding.
+const LOAD_SPLINE_MARGIN: usize = 60;
+
+fn resolve_loads(osim: &OsimModel, l: &AppliedLoads, window: (f64, f64)) -> Result<Vec<LoadSplines>, IoError> {
     let model = &osim.model;
     let origin = l.data.name().to_string();
+    let all = l.data.time();
+    let first = all.partition_point(|&t| t < window.0).saturating_sub(LOAD_SPLINE_MARGIN);
+    let last = (all.partition_point(|&t| t <= window.1) + LOAD_SPLINE_MARGIN).min(all.len());
     let frame = |name: &str, force: &str| {
         model.frame_id(name).map_err(|_| IoError::UnknownLoadBody { force: force.to_string(), body: name.to_string(), model: model.name().to_string() })
     };
-    let t = l.data.time();
-    let spline3 = |cols: Option<[usize; 3]>, what: &str| -> Result<Option<[SmoothingSpline; 3]>, IoError> {
+    let t = &all[first..last];
+    // Natural cubic interpolation of the load data (the same interpolant as a degree-3
+    // `SmoothingSpline::interpolate`, by the tridiagonal O(n) algorithm).
+    let spline3 = |cols: Option<[usize; 3]>, what: &str| -> Result<Option<[CubicSpline; 3]>, IoError> {
         let Some(c) = cols else { return Ok(None) };
-        let one = |j: usize| -> Result<SmoothingSpline, IoError> {
-            let x = l.data.column_at(j).map_err(|source| IoError::Table { path: origin.clone(), source })?;
-            SmoothingSpline::interpolate(t, x, 3).map_err(|e| IoError::Processing { what: format!("{origin}: {what}"), message: e.to_string() })
+        let one = |j: usize| -> Result<CubicSpline, IoError> {
+            let x = &l.data.column_at(j).map_err(|source| IoError::Table { path: origin.clone(), source })?[first..last];
+            CubicSpline::new(t, x, SplineEnds::Natural).map_err(|e| IoError::Processing { what: format!("{origin}: {what}"), message: e.to_string() })
         };
         Ok(Some([one(c[0])?, one(c[1])?, one(c[2])?]))
     };
@@ -163,7 +170,7 @@ fn resolve_loads(osim: &OsimModel, l: &AppliedLoads) -> Result<Vec<LoadSplines>,
 
 /// The load at `t` as a wrench on its body, world axes about the world origin.
 fn world_wrench(model: &osc_core::Model, data: &Data, l: &LoadSplines, t: f64) -> osc_core::Result<Force> {
-    let eval = |s: &Option<[SmoothingSpline; 3]>| s.as_ref().map_or(Vector3::zeros(), |s| Vector3::new(s[0].eval(t, 0), s[1].eval(t, 0), s[2].eval(t, 0)));
+    let eval = |s: &Option<[CubicSpline; 3]>| s.as_ref().map_or(Vector3::zeros(), |s| Vector3::new(s[0].eval(t).f, s[1].eval(t).f, s[2].eval(t).f));
     let rot_of = |f: Option<FrameId>| -> osc_core::Result<Option<Se3>> { f.map(|f| get_frame_placement(model, data, f)).transpose() };
     let (mut force, mut torque) = (eval(&l.force), eval(&l.torque));
     if let Some(x) = rot_of(l.force_frame)? {

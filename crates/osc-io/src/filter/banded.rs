@@ -169,8 +169,10 @@ impl Band {
         self.a[i] += v;
     }
 
-    /// Solve A x = rhs (rhs overwritten by x) by Gaussian elimination with partial pivoting.
-    pub fn solve(mut self, rhs: &mut [f64], what: &'static str) -> Result<(), FilterError> {
+    /// Solve A X = R for several right-hand sides at once (each overwritten by its solution) by
+    /// Gaussian elimination with partial pivoting:
+    /// one elimination, its row operations applied to every column.
+    pub fn solve_many(mut self, rhs: &mut [Vec<f64>], what: &'static str) -> Result<(), FilterError> {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         let span = kl + ku;
         for j in 0..n {
@@ -193,7 +195,9 @@ impl Band {
                     let (ij, ip) = (self.idx(j, c), self.idx(p, c));
                     self.a.swap(ij, ip);
                 }
-                rhs.swap(j, p);
+                for b in rhs.iter_mut() {
+                    b.swap(j, p);
+                }
             }
             let piv = self.a[self.idx(j, j)];
             for r in j + 1..=rmax {
@@ -206,18 +210,22 @@ impl Band {
                     let i = self.idx(r, c);
                     self.a[i] -= f * v;
                 }
-                rhs[r] -= f * rhs[j];
+                for b in rhs.iter_mut() {
+                    b[r] -= f * b[j];
+                }
             }
         }
-        for j in (0..n).rev() {
-            let cmax = (j + span).min(n - 1);
-            let mut v = rhs[j];
-            for c in j + 1..=cmax {
-                v -= self.a[self.idx(j, c)] * rhs[c];
-            }
-            rhs[j] = v / self.a[self.idx(j, j)];
-            if !rhs[j].is_finite() {
-                return Err(FilterError::Singular { what, row: j });
+        for b in rhs.iter_mut() {
+            for j in (0..n).rev() {
+                let cmax = (j + span).min(n - 1);
+                let mut v = b[j];
+                for c in j + 1..=cmax {
+                    v -= self.a[self.idx(j, c)] * b[c];
+                }
+                b[j] = v / self.a[self.idx(j, j)];
+                if !b[j].is_finite() {
+                    return Err(FilterError::Singular { what, row: j });
+                }
             }
         }
         Ok(())

@@ -170,6 +170,13 @@ impl OpenSimIdProcessing {
         SmoothingSpline::fit(&self.time, &xf, OPENSIM_SPLINE_DEGREE, Smoothing::Interpolate)
     }
 
+    /// [`spline`](Self::spline) for several columns at once (one band elimination for all).
+    pub fn splines(&self, columns: &[&[f64]]) -> Result<Vec<SmoothingSpline>, FilterError> {
+        let filtered: Vec<Vec<f64>> = columns.iter().map(|x| self.filtered(x)).collect::<Result<_, _>>()?;
+        let refs: Vec<&[f64]> = filtered.iter().map(|v| v.as_slice()).collect();
+        SmoothingSpline::interpolate_many(&self.time, &refs, OPENSIM_SPLINE_DEGREE)
+    }
+
     /// The times at which OpenSim's ID reports for a requested `[t_start, t_end]`: the grid
     /// points from `findIndex(max(t_start, t₀))` to `findIndex(min(t_end, t_last))`, where
     /// `findIndex(t)` is the last grid index with time ≤ t (0 if none).

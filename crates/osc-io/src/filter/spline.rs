@@ -217,6 +217,26 @@ impl SmoothingSpline {
         Self::fit(x, y, degree, Smoothing::Interpolate)
     }
 
+    /// The natural interpolating splines of `degree` through several columns on the same knots
+    /// `x` (the band system is eliminated once for all of them).
+    pub fn interpolate_many(x: &[f64], columns: &[&[f64]], degree: usize) -> Result<Vec<Self>, FilterError> {
+        if columns.is_empty() {
+            return Ok(Vec::new());
+        }
+        // Validates knots, degree and the first column as `fit` does.
+        let first = Self::fit(x, columns[0], degree, Smoothing::Interpolate)?;
+        let m = first.m;
+        for c in &columns[1..] {
+            check_same_len("y", x, c)?;
+            check_finite("y", c)?;
+        }
+        let mut out = vec![first];
+        for (c, (coef, left, right)) in columns[1..].iter().zip(natural_interpolants(m, x, &columns[1..])?) {
+            out.push(Self { m, x: x.to_vec(), values: c.to_vec(), coef, left, right, info: FitInfo::interpolating() });
+        }
+        Ok(out)
+    }
+
     /// Natural cubic spline (degree 3).
     pub fn cubic(x: &[f64], y: &[f64], smoothing: Smoothing) -> Result<Self, FilterError> {
         Self::fit(x, y, 3, smoothing)
@@ -615,22 +635,42 @@ fn hermite(m: usize) -> Result<Hermite, FilterError> {
 /// Coefficients of the natural interpolating spline of half order m through (x, s), plus the
 /// derivatives 0..m−1 at both ends.
 #[allow(clippy::type_complexity)]
-fn natural_interpolant(m: usize, x: &[f64], s: &[f64]) -> Result<(Vec<f64>, Vec<f64>, Vec<f64>), FilterError> {
+/// The largest half-order m of a supported spline (degree 2m − 1 = 7).
+const MAX_HALF_ORDER: usize = 4;
+
+/// Piecewise coefficients and end derivatives of one natural interpolant.
+type Interpolant = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+fn natural_interpolant(m: usize, x: &[f64], s: &[f64]) -> Result<Interpolant, FilterError> {
+    let mut out = natural_interpolants(m, x, &[s])?;
+    Ok(out.remove(0))
+}
+
+/// The natural interpolants of several columns on the same knots: the band system depends on
+/// the knots only, so it is assembled and eliminated once for all columns.
+fn natural_interpolants(m: usize, x: &[f64], columns: &[&[f64]]) -> Result<Vec<Interpolant>, FilterError> {
     let n = x.len();
     let m2 = 2 * m;
     let herm = hermite(m)?;
     let hbar = (x[n - 1] - x[0]) / (n - 1) as f64;
     let q = m - 1;
-    // v[i·m + k] = hbar^k s^(k)(x_i)
-    let mut v = vec![0.0; n * m];
-    for i in 0..n {
-        v[i * m] = s[i];
-    }
+    // v[c][i·m + k] = hbar^k s_c^(k)(x_i)
+    let mut v: Vec<Vec<f64>> = columns
+        .iter()
+        .map(|s| {
+            let mut vc = vec![0.0; n * m];
+            for i in 0..n {
+                vc[i * m] = s[i];
+            }
+            vc
+        })
+        .collect();
     if q > 0 {
         let nn = n * q;
         let bw = 2 * m - 3;
         let mut a = Band::zeros(nn, bw, bw);
-        let mut rhs = vec![0.0; nn];
+        // rhs[row] −= coef · s[knot], kept as (row, knot, coef) to apply to every column.
+        let mut rhs_terms: Vec<(usize, usize, f64)> = Vec::new();
         for i in 0..n {
             for r in 0..q {
                 let j = m + r; // derivative order being matched
@@ -641,12 +681,17 @@ fn natural_interpolant(m: usize, x: &[f64], s: &[f64]) -> Result<(Vec<f64>, Vec<
                 for (iv, sign, e) in sides {
                     let Some(iv) = iv else { continue };
                     let rho = (x[iv + 1] - x[iv]) / hbar;
-                    let scale = sign * rho.powi(-(j as i32));
+                    // Powers of ρ by products: `powi` is a libm call per use.
+                    let mut rho_pow = [1.0; 2 * MAX_HALF_ORDER];
+                    for p in 1..rho_pow.len() {
+                        rho_pow[p] = rho_pow[p - 1] * rho;
+                    }
+                    let scale = sign / rho_pow[j];
                     for l in 0..m2 {
                         let (knot, k) = if l < m { (iv, l) } else { (iv + 1, l - m) };
-                        let coef = scale * e[r * m2 + l] * rho.powi(k as i32);
+                        let coef = scale * e[r * m2 + l] * rho_pow[k];
                         if k == 0 {
-                            rhs[row] -= coef * s[knot];
+                            rhs_terms.push((row, knot, coef));
                         } else {
                             a.add(row, knot * q + k - 1, coef);
                         }
@@ -654,27 +699,44 @@ fn natural_interpolant(m: usize, x: &[f64], s: &[f64]) -> Result<(Vec<f64>, Vec<
                 }
             }
         }
-        a.solve(&mut rhs, "natural spline interpolation")?;
-        for i in 0..n {
-            for k in 1..m {
-                v[i * m + k] = rhs[i * q + k - 1];
+        let mut rhs: Vec<Vec<f64>> = columns
+            .iter()
+            .map(|s| {
+                let mut r = vec![0.0; nn];
+                for &(row, knot, coef) in &rhs_terms {
+                    r[row] -= coef * s[knot];
+                }
+                r
+            })
+            .collect();
+        a.solve_many(&mut rhs, "natural spline interpolation")?;
+        for (vc, rc) in v.iter_mut().zip(&rhs) {
+            for i in 0..n {
+                for k in 1..m {
+                    vc[i * m + k] = rc[i * q + k - 1];
+                }
             }
         }
     }
-    let mut coef = vec![0.0; (n - 1) * m2];
-    let mut data = vec![0.0; m2];
-    for i in 0..n - 1 {
-        let rho = (x[i + 1] - x[i]) / hbar;
-        for k in 0..m {
-            let sc = rho.powi(k as i32);
-            data[k] = sc * v[i * m + k];
-            data[m + k] = sc * v[(i + 1) * m + k];
+    let mut out = Vec::with_capacity(columns.len());
+    for vc in &v {
+        let mut coef = vec![0.0; (n - 1) * m2];
+        let mut data = vec![0.0; m2];
+        for i in 0..n - 1 {
+            let rho = (x[i + 1] - x[i]) / hbar;
+            let mut sc = 1.0;
+            for k in 0..m {
+                data[k] = sc * vc[i * m + k];
+                data[m + k] = sc * vc[(i + 1) * m + k];
+                sc *= rho;
+            }
+            for k in 0..m2 {
+                coef[i * m2 + k] = (0..m2).map(|l| herm.c[k * m2 + l] * data[l]).sum();
+            }
         }
-        for k in 0..m2 {
-            coef[i * m2 + k] = (0..m2).map(|l| herm.c[k * m2 + l] * data[l]).sum();
-        }
+        let left = (0..m).map(|k| vc[k] / hbar.powi(k as i32)).collect();
+        let right = (0..m).map(|k| vc[(n - 1) * m + k] / hbar.powi(k as i32)).collect();
+        out.push((coef, left, right));
     }
-    let left = (0..m).map(|k| v[k] / hbar.powi(k as i32)).collect();
-    let right = (0..m).map(|k| v[(n - 1) * m + k] / hbar.powi(k as i32)).collect();
-    Ok((coef, left, right))
+    Ok(out)
 }
