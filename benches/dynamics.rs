@@ -1,20 +1,14 @@
 //! Criterion benchmarks of the dynamics kernels on the shared gait20 and Talos models.
 //! Run: `cargo bench --bench dynamics` (needs `../shared`, or OSC_SHARED; skips otherwise).
 
+mod common;
+
+use common::shared_dir;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::DMatrix;
 use osc::core::*;
 use osc::io::urdf::{load_urdf, RootJoint};
 use std::hint::black_box;
-use std::path::PathBuf;
-
-fn shared_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("OSC_SHARED")
-        .filter(|s| !s.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared"));
-    dir.is_dir().then_some(dir)
-}
 
 /// A reproducible, moderate state: joint angles 0.3 sin(k), a tilted free flyer.
 fn state(model: &Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {

@@ -2,21 +2,15 @@
 //! the OpenSim ID tool's processing (padding, IIR filter, quintic splines) plus RNEA with the
 //! ground reactions, from tables already read. Run: `cargo bench --bench inverse_dynamics`.
 
+mod common;
+
+use common::shared_dir;
 use criterion::{criterion_group, criterion_main, Criterion};
 use osc::io::external_loads::load_data;
 use osc::io::inverse_dynamics::{inverse_dynamics, AppliedLoads, InverseDynamicsSettings};
 use osc::io::osim::load_osim;
 use osc::io::storage::read_storage;
 use std::hint::black_box;
-use std::path::PathBuf;
-
-fn shared_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("OSC_SHARED")
-        .filter(|s| !s.is_empty())
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared"));
-    dir.is_dir().then_some(dir)
-}
 
 fn id(c: &mut Criterion) {
     let Some(shared) = shared_dir() else {

@@ -3,12 +3,7 @@
 # mass matrix, bias forces and a timing), installs the Python package osc_gait into .venv and runs
 # its example. Needs only a Rust toolchain and Python >= 3.11 with pip.
 set -euo pipefail
-repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$repo"
-if [ -z "${OSC_SHARED:-}" ] && [ -d "$repo/../shared" ]; then
-    OSC_SHARED="$(cd "$repo/../shared" && pwd)"
-    export OSC_SHARED
-fi
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 echo "== Rust example"
 cargo run --locked --release --example gait20_mass_matrix
 echo "== Python package into $repo/.venv"

@@ -4,12 +4,7 @@
 # Needs only a Rust toolchain and Python >= 3.11 with pip. Tests that read ../shared (or
 # $OSC_SHARED) print SKIPPED when it is absent.
 set -euo pipefail
-repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$repo"
-if [ -z "${OSC_SHARED:-}" ] && [ -d "$repo/../shared" ]; then
-    OSC_SHARED="$(cd "$repo/../shared" && pwd)"
-    export OSC_SHARED
-fi
+source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 echo "== cargo test (OSC_SHARED=${OSC_SHARED:-absent})"
 cargo test --locked
 echo "== python: osc_gait"

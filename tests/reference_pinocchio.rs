@@ -12,7 +12,6 @@ use osc::core::{
 };
 use osc::io::urdf::{load_urdf, RootJoint};
 use serde_json::Value;
-use std::collections::BTreeMap;
 use std::path::Path;
 
 const TOLERANCE: f64 = 1e-9;
@@ -90,18 +89,7 @@ impl DofMap {
     }
 }
 
-#[derive(Default)]
-struct Errors(BTreeMap<&'static str, f64>);
-
-impl Errors {
-    fn add(&mut self, what: &'static str, ours: &[f64], theirs: &[f64]) {
-        let e = common::rel_err(ours, theirs);
-        let slot = self.0.entry(what).or_insert(0.0);
-        *slot = slot.max(e);
-    }
-}
-
-fn check_file(shared: &Path, file: &Path) -> Result<Errors, String> {
+fn check_file(shared: &Path, file: &Path) -> Result<common::Errors, String> {
     let text = std::fs::read_to_string(file).map_err(|e| e.to_string())?;
     let r: Value = serde_json::from_str(&text).map_err(|e| e.to_string())?;
     let model_file = shared.join(r["model_file"].as_str().ok_or("no model_file")?);
@@ -118,7 +106,7 @@ fn check_file(shared: &Path, file: &Path) -> Result<Errors, String> {
     let map = DofMap::new(&model, &r)?;
     let mut data = Data::new(&model);
     let nv = model.nv();
-    let mut errs = Errors::default();
+    let mut errs = common::Errors::default();
     let err = |e: osc::core::Error| e.to_string();
     let mut jac = nalgebra::DMatrix::zeros(6, nv);
     for s in r["samples"].as_array().ok_or("no samples")? {
@@ -180,31 +168,5 @@ fn check_file(shared: &Path, file: &Path) -> Result<Errors, String> {
 
 #[test]
 fn pinocchio_reference_values() {
-    let Some(shared) = common::shared_dir() else { return };
-    let dir = shared.join("reference").join("pinocchio");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "json"))
-        .collect();
-    files.sort();
-    assert!(!files.is_empty(), "no reference JSON in {}", dir.display());
-    let mut failures = Vec::new();
-    for file in &files {
-        let name = file.file_name().unwrap().to_string_lossy().to_string();
-        match check_file(&shared, file) {
-            Err(e) => failures.push(format!("{name}: cannot check: {e}")),
-            Ok(errs) => {
-                println!("\n{name}: largest relative error per quantity (tolerance {TOLERANCE:e})");
-                for (what, e) in &errs.0 {
-                    let verdict = if *e <= TOLERANCE { "ok" } else { "FAIL" };
-                    println!("  {what:<26} {e:>10.2e}  {verdict}");
-                    if *e > TOLERANCE {
-                        failures.push(format!("{name}: {what} error {e:e}"));
-                    }
-                }
-            }
-        }
-    }
-    assert!(failures.is_empty(), "reference mismatches:\n{}", failures.join("\n"));
+    common::check_reference_folder("reference/pinocchio", TOLERANCE, check_file);
 }

@@ -94,3 +94,48 @@ pub fn rel_err(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
     a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
 }
+
+/// Largest error per quantity over the samples of one reference file.
+#[derive(Default)]
+pub struct Errors(pub std::collections::BTreeMap<&'static str, f64>);
+
+impl Errors {
+    pub fn add(&mut self, what: &'static str, ours: &[f64], theirs: &[f64]) {
+        let e = rel_err(ours, theirs);
+        let slot = self.0.entry(what).or_insert(0.0);
+        *slot = slot.max(e);
+    }
+}
+
+/// Runs `check` on every JSON in `$OSC_SHARED/<folder>`, prints each file's error table and
+/// fails on any error above `tolerance` or any file that cannot be checked. Skips (with a
+/// message) when the shared folder is absent.
+pub fn check_reference_folder(folder: &str, tolerance: f64, check: impl Fn(&std::path::Path, &std::path::Path) -> Result<Errors, String>) {
+    let Some(shared) = shared_dir() else { return };
+    let dir = shared.join(folder);
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "json"))
+        .collect();
+    files.sort();
+    assert!(!files.is_empty(), "no reference JSON in {}", dir.display());
+    let mut failures = Vec::new();
+    for file in &files {
+        let name = file.file_name().unwrap().to_string_lossy().to_string();
+        match check(&shared, file) {
+            Err(e) => failures.push(format!("{name}: cannot check: {e}")),
+            Ok(errs) => {
+                println!("\n{name}: largest relative error per quantity (tolerance {tolerance:e})");
+                for (what, e) in &errs.0 {
+                    let verdict = if *e <= tolerance { "ok" } else { "FAIL" };
+                    println!("  {what:<26} {e:>10.2e}  {verdict}");
+                    if *e > tolerance {
+                        failures.push(format!("{name}: {what} error {e:e}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(failures.is_empty(), "reference mismatches:\n{}", failures.join("\n"));
+}
