@@ -88,7 +88,7 @@ fn per_step_algorithms_do_not_allocate() {
             integrate(&model, &q, &v, &mut q_out).unwrap();
             difference(&model, &q, &q_out, &mut v_out).unwrap();
             compute_all_terms(&model, &mut data, &q, &v).unwrap();
-            update_frame_placements(&model, &mut data);
+            update_frame_placements(&model, &mut data).unwrap();
             task.update(&model, &data).unwrap();
             rk4.step(&model, &mut data, &mut qs, &mut vs, &tau, 1e-3).unwrap();
         });

@@ -322,3 +322,16 @@ fn task_space_inertia_and_null_space_projector() {
         }
     }
 }
+
+#[test]
+fn data_of_another_model_is_refused() {
+    let models = hand_built_models();
+    let (a, b) = (&models[0].1, &models[1].1);
+    let mut data_b = Data::new(b);
+    let q = a.neutral();
+    let e = crba(a, &mut data_b, &q).unwrap_err();
+    assert!(matches!(e, osc::core::Error::DataMismatch { .. }), "{e}");
+    assert!(e.to_string().contains("Data::new"), "{e}");
+    let e = get_frame_velocity(a, &data_b, FrameId(0), ReferenceFrame::LocalWorldAligned).unwrap_err();
+    assert!(matches!(e, osc::core::Error::DataMismatch { .. }), "{e}");
+}

@@ -13,6 +13,7 @@ use crate::rnea::update_nonlinear_effects;
 /// accelerations, the mass matrix, its tree factorisation and the nonlinear effects `h`.
 /// Afterwards the `get_frame_*` functions and the `cholesky` solves read `data` directly.
 pub fn compute_all_terms(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);

@@ -2,6 +2,7 @@
 
 use crate::error::{Error, Result};
 use crate::joint::QUATERNION_NORM_TOLERANCE;
+use crate::data::Data;
 use crate::model::Model;
 
 pub(crate) fn finite(what: &'static str, x: &[f64], expected: usize) -> Result<()> {
@@ -34,4 +35,13 @@ pub(crate) fn configuration(model: &Model, q: &[f64]) -> Result<()> {
 
 pub(crate) fn velocity(model: &Model, what: &'static str, v: &[f64]) -> Result<()> {
     finite(what, v, model.nv())
+}
+
+/// `data` was made for a model of this shape (`Data::new(model)`).
+pub(crate) fn data(model: &Model, data: &Data) -> Result<()> {
+    let (nj, nv, nf) = (data.o_m_i.len(), data.o_s.len(), data.o_m_f.len());
+    if nj != model.njoints() || nv != model.nv() || nf != model.nframes() || data.mass_factor.d.len() != model.nv() {
+        return Err(Error::DataMismatch { model: model.name().to_string(), njoints: nj, nv });
+    }
+    Ok(())
 }

@@ -33,6 +33,7 @@ impl TreeFactor {
 
 /// Factorises `data.mass_matrix` into `data.mass_factor`. Fails if M is not positive definite.
 pub fn factorize_mass_matrix(model: &Model, data: &mut Data) -> Result<()> {
+    crate::check::data(model, data)?;
     let f = &mut data.mass_factor;
     let m = &data.mass_matrix;
     let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);

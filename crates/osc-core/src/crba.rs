@@ -9,6 +9,7 @@ use nalgebra::DMatrix;
 
 /// The mass matrix M(q) (both triangles); fills `data.mass_matrix`.
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMatrix<f64>> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     update_placements(model, data, q);
     update_mass_matrix(model, data);
@@ -18,7 +19,7 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DMat
 /// Unchecked stage after the placements: composite inertias `Y_i` summed leaf to root (a plain sum,
 /// all being in world axes); `M[d, k] = S_dᵀ Y_i S_k` for each dof k of joint i and each dof d on
 /// the path from k to the root. Entries between unrelated branches stay zero.
-pub fn update_mass_matrix(model: &Model, data: &mut Data) {
+pub(crate) fn update_mass_matrix(model: &Model, data: &mut Data) {
     data.o_ycrb.copy_from_slice(&data.o_inertia);
     let m = &mut data.mass_matrix;
     for i in (1..model.njoints()).rev() {

@@ -10,6 +10,7 @@ use crate::spatial::Vector3;
 /// World position of the centre of mass of the moving bodies; fills `data.com`.
 /// A model without mass has its centre of mass at the world origin.
 pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vector3<f64>> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     update_placements(model, data, q);
     let (mut m, mut h) = (0.0, Vector3::zeros());
@@ -23,6 +24,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vecto
 
 /// Kinetic energy `½ vᵀ M v` [J]; fills `data.kinetic_energy`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
@@ -34,6 +36,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
 /// Potential energy `−Σ mᵢ g·cᵢ` [J], zero with every centre of mass at the world origin;
 /// fills `data.potential_energy`.
 pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     update_placements(model, data, q);
     let h: Vector3<f64> = data.o_inertia[1..].iter().map(|y| y.h).sum();

@@ -9,6 +9,8 @@ pub enum Error {
     NonFinite { what: &'static str, index: usize, value: f64 },
     #[error("joint '{joint}': quaternion norm is {norm}, not 1 (tolerance 1e-6)")]
     NotUnitQuaternion { joint: String, norm: f64 },
+    #[error("this Data (for {njoints} joints, nv {nv}) was not made for model '{model}': create it with Data::new(&model)")]
+    DataMismatch { model: String, njoints: usize, nv: usize },
     #[error("unknown frame '{0}'")]
     UnknownFrame(String),
     #[error("unknown joint '{0}'")]

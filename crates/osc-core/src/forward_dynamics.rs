@@ -20,6 +20,7 @@ pub fn forward_dynamics<'d>(
     tau: &[f64],
     fext: Option<ExternalWrenches>,
 ) -> Result<&'d DVector<f64>> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     check::velocity(model, "tau", tau)?;

@@ -25,6 +25,7 @@ pub enum ReferenceFrame {
 
 /// World placement of `frame` at `q`.
 pub fn frame_placement(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) -> Result<Se3> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     update_placements(model, data, q);
     get_frame_placement(model, data, frame)
@@ -32,19 +33,23 @@ pub fn frame_placement(model: &Model, data: &mut Data, q: &[f64], frame: FrameId
 
 /// World placement of `frame` from the placements in `data`.
 pub fn get_frame_placement(model: &Model, data: &Data, frame: FrameId) -> Result<Se3> {
+    check::data(model, data)?;
     let f = model.frame(frame)?;
     Ok(data.o_m_i[f.joint] * f.placement)
 }
 
 /// Fills `data.o_m_f` for every frame from the placements in `data`.
-pub fn update_frame_placements(model: &Model, data: &mut Data) {
+pub fn update_frame_placements(model: &Model, data: &mut Data) -> Result<()> {
+    check::data(model, data)?;
     for (k, f) in model.frames.iter().enumerate() {
         data.o_m_f[k] = data.o_m_i[f.joint] * f.placement;
     }
+    Ok(())
 }
 
 /// Velocity `J v` of `frame` from the velocities in `data`.
 pub fn get_frame_velocity(model: &Model, data: &Data, frame: FrameId, reference: ReferenceFrame) -> Result<Motion> {
+    check::data(model, data)?;
     let f = model.frame(frame)?;
     let o_m_f = data.o_m_i[f.joint] * f.placement;
     let v = data.o_v[f.joint].at_point(&o_m_f.trans);
@@ -60,6 +65,7 @@ pub fn frame_jacobian(
     reference: ReferenceFrame,
     out: &mut DMatrix<f64>,
 ) -> Result<()> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     update_placements(model, data, q);
     get_frame_jacobian(model, data, frame, reference, out)
@@ -74,6 +80,7 @@ pub fn get_frame_jacobian(
     reference: ReferenceFrame,
     out: &mut DMatrix<f64>,
 ) -> Result<()> {
+    check::data(model, data)?;
     if out.nrows() != 6 || out.ncols() != model.nv {
         return Err(Error::WrongLength { what: "Jacobian output (6 × nv, elements)", expected: 6 * model.nv, got: out.len() });
     }
@@ -120,6 +127,7 @@ pub fn frame_bias_acceleration(
     frame: FrameId,
     reference: ReferenceFrame,
 ) -> Result<Motion> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
@@ -131,6 +139,7 @@ pub fn frame_bias_acceleration(
 /// bias acceleration `(a_o, α)` about the world origin, the frame origin `p` has classical
 /// acceleration `a_o + α × p + ω × (v_o + ω × p)`.
 pub fn get_frame_bias_acceleration(model: &Model, data: &Data, frame: FrameId, reference: ReferenceFrame) -> Result<Motion> {
+    check::data(model, data)?;
     let f = model.frame(frame)?;
     let o_m_f = data.o_m_i[f.joint] * f.placement;
     let classical = classical_acceleration(&data.o_v[f.joint], &data.o_a_bias[f.joint], &o_m_f);

@@ -12,6 +12,7 @@ use crate::spatial::{Inertia, Motion, Se3, Vector3};
 
 /// Placements `o_m_i`, world motion subspaces `o_s` and world inertias `o_inertia` at `q`.
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<()> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     update_placements(model, data, q);
     Ok(())
@@ -19,6 +20,7 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) -> Result<(
 
 /// As [`forward_kinematics`], plus velocities `o_v` and the velocity-product accelerations `o_a_bias`.
 pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<()> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
@@ -36,7 +38,7 @@ pub fn forward_kinematics_acceleration(model: &Model, data: &mut Data, q: &[f64]
 
 /// Stage 1 (unchecked): `oMi = oMλ · placement · X_J(q)`, `oS = oMi · S`, `oI = oMi · I`.
 /// The common joint kinds take fast paths that never form `X_J` or multiply by zeros.
-pub fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
+pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
     for i in 1..model.njoints() {
         let j = &model.joints[i];
         let parent = &data.o_m_i[model.parents[i]];
@@ -108,7 +110,7 @@ pub fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
 
 /// Stage 2 (unchecked): `v_i = v_λ + S q̇`, and the acceleration at `v̇ = 0`,
 /// `a_i = a_λ + v_i × (S q̇) + oMi · (Ṡ q̇)` (world-frame derivative of `S` fixed in body i).
-pub fn update_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
+pub(crate) fn update_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
     for i in 1..model.njoints() {
         let j = &model.joints[i];
         let p = model.parents[i];
@@ -129,7 +131,7 @@ pub fn update_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
 }
 
 /// Stage 3 (unchecked): `a_i = a_λ + (bias of joint i) + S q̈`.
-pub fn update_accelerations(model: &Model, data: &mut Data, a: &[f64]) {
+pub(crate) fn update_accelerations(model: &Model, data: &mut Data, a: &[f64]) {
     for i in 1..model.njoints() {
         let j = &model.joints[i];
         let p = model.parents[i];

@@ -22,6 +22,7 @@ pub fn rnea<'d>(
     a: &[f64],
     fext: Option<ExternalWrenches>,
 ) -> Result<&'d DVector<f64>> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     check::velocity(model, "a", a)?;
@@ -36,6 +37,7 @@ pub fn rnea<'d>(
 
 /// Nonlinear effects `h(q, v) = b + g` = rnea(q, v, 0); fills `data.nle`.
 pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[f64]) -> Result<&'d DVector<f64>> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
@@ -46,6 +48,7 @@ pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[
 
 /// Gravity torques `g(q)` = rnea(q, 0, 0); fills `data.gravity_torque`.
 pub fn gravity_torques<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Result<&'d DVector<f64>> {
+    check::data(model, data)?;
     check::configuration(model, q)?;
     update_placements(model, data, q);
     body_forces(model, data, Accel::None, None);
@@ -55,7 +58,7 @@ pub fn gravity_torques<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> Resu
 
 /// Unchecked stage: `data.nle` from the velocity stage (`o_v`, `o_a_bias`), optionally minus
 /// the generalized external forces.
-pub fn update_nonlinear_effects(model: &Model, data: &mut Data, fext: Option<ExternalWrenches>) {
+pub(crate) fn update_nonlinear_effects(model: &Model, data: &mut Data, fext: Option<ExternalWrenches>) {
     body_forces(model, data, Accel::Bias, fext);
     backward(model, data, |d| &mut d.nle);
 }

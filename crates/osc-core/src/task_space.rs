@@ -103,6 +103,10 @@ impl TaskSpace {
     /// Internally every m × nv matrix is seen as 6-row blocks `[task t, dof k]` (index `k T + t`),
     /// and blocks off a task's support are known to be zero and skipped.
     pub fn update(&mut self, model: &Model, data: &Data) -> Result<()> {
+        crate::check::data(model, data)?;
+        if self.jacobian.ncols() != model.nv() {
+            return Err(Error::WrongLength { what: "TaskSpace for this model (nv)", expected: self.jacobian.ncols(), got: model.nv() });
+        }
         self.stack_jacobians(model, data)?;
         self.whiten(model, &data.mass_factor);
         self.inverse_inertia();
