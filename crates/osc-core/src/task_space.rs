@@ -108,19 +108,40 @@ impl TaskSpace {
             return Err(Error::WrongLength { what: "TaskSpace for this model (nv)", expected: self.jacobian.ncols(), got: model.nv() });
         }
         self.stack_jacobians(model, data)?;
-        self.whiten(model, &data.mass_factor);
-        self.inverse_inertia();
+        // The block loops run over the task count; a compile-time count unrolls them.
+        match self.frames.len() {
+            1 => self.blocks_stage_one::<1>(model, &data.mass_factor),
+            2 => self.blocks_stage_one::<2>(model, &data.mass_factor),
+            3 => self.blocks_stage_one::<3>(model, &data.mass_factor),
+            _ => self.blocks_stage_one::<0>(model, &data.mass_factor),
+        }
         self.chol.copy_from(&self.lambda_inv);
         for a in 0..self.dim() {
             self.chol[(a, a)] += self.damping;
         }
         self.min_pivot = cholesky_in_place(&mut self.chol)?;
         invert_from_cholesky(&self.chol, &mut self.lambda);
-        self.generalised_inverse(model, &data.mass_factor);
-        if self.form_null_projector {
-            self.null_space(model);
+        match self.frames.len() {
+            1 => self.blocks_stage_two::<1>(model, &data.mass_factor),
+            2 => self.blocks_stage_two::<2>(model, &data.mass_factor),
+            3 => self.blocks_stage_two::<3>(model, &data.mass_factor),
+            _ => self.blocks_stage_two::<0>(model, &data.mass_factor),
         }
         Ok(())
+    }
+
+    /// `W` and `J M⁻¹ Jᵀ` for `NT` tasks (0: the count known at run time only).
+    fn blocks_stage_one<const NT: usize>(&mut self, model: &Model, factor: &TreeFactor) {
+        self.whiten::<NT>(model, factor);
+        self.inverse_inertia::<NT>();
+    }
+
+    /// `J̄ᵀ` and N for `NT` tasks (0: the count known at run time only).
+    fn blocks_stage_two<const NT: usize>(&mut self, model: &Model, factor: &TreeFactor) {
+        self.generalised_inverse::<NT>(model, factor);
+        if self.form_null_projector {
+            self.null_space::<NT>(model);
+        }
     }
 
     /// J and J̇ v of every task frame.
@@ -134,8 +155,8 @@ impl TaskSpace {
     }
 
     /// `W = J L⁻¹ D^{-½}`: leaves to root, each block pushed to the dof's ancestors.
-    fn whiten(&mut self, model: &Model, factor: &TreeFactor) {
-        let nt = self.frames.len();
+    fn whiten<const NT: usize>(&mut self, model: &Model, factor: &TreeFactor) {
+        let nt = if NT == 0 { self.frames.len() } else { NT };
         let (anc, start) = (&model.dof_ancestors, &model.dof_ancestor_start);
         self.w.copy_from(&self.jacobian);
         let w = blocks_mut(&mut self.w);
@@ -155,8 +176,8 @@ impl TaskSpace {
     }
 
     /// `J M⁻¹ Jᵀ = W Wᵀ`, by 6 × 6 blocks over the dofs both tasks share.
-    fn inverse_inertia(&mut self) {
-        let nt = self.frames.len();
+    fn inverse_inertia<const NT: usize>(&mut self) {
+        let nt = if NT == 0 { self.frames.len() } else { NT };
         let w = blocks(&self.w);
         for t in 0..nt {
             for u in t..nt {
@@ -180,8 +201,8 @@ impl TaskSpace {
     }
 
     /// `J̄ᵀ = Λ W D^{-½} L⁻ᵀ`: 6 × 6 block products, then root to leaves.
-    fn generalised_inverse(&mut self, model: &Model, factor: &TreeFactor) {
-        let nt = self.frames.len();
+    fn generalised_inverse<const NT: usize>(&mut self, model: &Model, factor: &TreeFactor) {
+        let nt = if NT == 0 { self.frames.len() } else { NT };
         let m = self.dim();
         for t in 0..nt {
             for u in 0..nt {
@@ -226,8 +247,8 @@ impl TaskSpace {
 
     /// `N = 1 − Jᵀ J̄ᵀ`: `N[a, b] = δ_ab − Σ_t J[t, a] · J̄ᵀ[t, b]`, a over task t's support.
     /// The J block is held while b runs, so the inner loop is one 6-dot and a strided store.
-    fn null_space(&mut self, model: &Model) {
-        let (nt, nv) = (self.frames.len(), model.nv());
+    fn null_space<const NT: usize>(&mut self, model: &Model) {
+        let (nt, nv) = (if NT == 0 { self.frames.len() } else { NT }, model.nv());
         let j = blocks(&self.jacobian);
         let z = blocks(&self.jbar_t);
         let n = self.null_projector.as_mut_slice();
