@@ -250,3 +250,13 @@ fn an_axis_of_several_coordinates_is_refused() {
     let e = err_of(&one_joint(&format!(r#"<CustomJoint name="j">{FRAMES}{}{axes}</CustomJoint>"#, coords(&["a", "b"]))));
     assert!(e.to_string().contains("several coordinates"), "{e}");
 }
+
+#[test]
+fn a_joint_with_the_ground_as_child_is_refused() {
+    let frames = FRAMES.replace("<socket_parent>/ground</socket_parent>", "<socket_parent>/bodyset/b</socket_parent>").replace(
+        "<socket_parent>/bodyset/b</socket_parent><translation>0 0.2 0</translation>",
+        "<socket_parent>/ground</socket_parent><translation>0 0.2 0</translation>",
+    );
+    let e = err_of(&one_joint(&format!(r#"<PinJoint name="j">{frames}{}</PinJoint>"#, coords(&["a"]))));
+    assert!(matches!(&e, OsimError::Unsupported { name, .. } if name == "j") && e.to_string().contains("reversed"), "{e}");
+}

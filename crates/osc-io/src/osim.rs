@@ -230,6 +230,9 @@ impl<'a> Importer<'a> {
             if let Some(first) = child_of.insert(j.child_body.as_str(), j.name.as_str()) {
                 return Err(self.invalid(j.el, format!("body '{}' is the child of two joints, '{first}' and '{}' (a closed loop needs a constraint)", j.child_body, j.name)));
             }
+            if j.child_body == "ground" {
+                return Err(self.unsupported(j.el, "joint with the ground as its child", "reversed joints are not imported; make the ground the parent frame"));
+            }
             for body in [&j.parent_body, &j.child_body] {
                 if body != "ground" && !bodies.contains_key(body.as_str()) {
                     return Err(self.invalid(j.el, format!("joint '{}' names body '{body}', which is not in the BodySet", j.name)));
