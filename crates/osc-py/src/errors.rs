@@ -1,14 +1,18 @@
 //! The one exception hierarchy of `osc_gait`, defined in Python (`osc_gait/_errors.py`, so that
 //! classes can also derive from `ValueError`, `KeyError` and `FileNotFoundError`) and raised from
-//! here with the Rust error's message. Every `osc_core::Error` and `osc_io::IoError` variant is
-//! mapped explicitly, so a new variant fails to compile until it is given a Python class.
+//! here with the Rust error's message. Every `osc_core::Error`, `osc_io::IoError`, `OsimError` and
+//! `TableError` variant is mapped explicitly, so a new variant fails to compile until it is given
+//! a Python class.
 
 use osc_core::Error as CoreError;
+use osc_io::osim::OsimError;
+use osc_io::table::TableError;
 use osc_io::IoError;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyType;
+use pyo3::IntoPyObjectExt;
 
 /// The Python module that defines the exception classes.
 const ERRORS_MODULE: &str = "osc_gait._errors";
@@ -18,13 +22,16 @@ const ERRORS_MODULE: &str = "osc_gait._errors";
 pub enum Kind {
     /// `OscError`: the base class; raised directly only for internal errors.
     Osc,
-    /// `InputError` (also a `ValueError`): wrong length, shape or dtype, NaN/inf, non-unit quaternion.
+    /// `InputError` (also a `ValueError`): wrong length, shape or dtype, NaN/inf, non-unit
+    /// quaternion; an unknown coordinate to lock; a motion or loads that do not fit the model.
     Input,
-    /// `UnknownNameError` (also a `KeyError`): a frame or joint name the model does not have.
+    /// `UnknownNameError` (also a `KeyError`): a frame or joint name the model does not have, a
+    /// column a table does not have.
     UnknownName,
-    /// `ModelFileError`: a model file that cannot be read or does not describe a valid model.
+    /// `ModelFileError`: a file (URDF, .osim, storage, ExternalLoads) that cannot be read or
+    /// written, or is not valid.
     ModelFile,
-    /// `ModelFileNotFoundError` (also a `FileNotFoundError`): a model file that does not exist.
+    /// `ModelFileNotFoundError` (also a `FileNotFoundError`): a file to read that does not exist.
     ModelFileNotFound,
     /// `NumericalError`: a numerical failure (mass matrix not positive definite, singular task space).
     Numerical,
@@ -73,6 +80,24 @@ pub fn error(py: Python<'_>, kind: Kind, message: impl Into<String>) -> PyErr {
     }
 }
 
+/// `repr(value)` as Python writes it (quotes, None, True, tuples), for messages and `__repr__`s.
+pub fn py_repr<'py, T: IntoPyObject<'py>>(py: Python<'py>, value: T) -> String {
+    match value.into_bound_py_any(py) {
+        Ok(obj) => repr_of(&obj),
+        Err(_) => "?".into(),
+    }
+}
+
+/// `repr(obj)`, or "?" if it fails.
+pub fn repr_of(obj: &Bound<'_, PyAny>) -> String {
+    obj.repr().map(|r| r.to_string()).unwrap_or_else(|_| "?".into())
+}
+
+/// The name of `obj`'s type, for "expected …, got int" messages.
+pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into())
+}
+
 /// Shorthand for an `InputError`.
 pub fn input_error(py: Python<'_>, message: impl Into<String>) -> PyErr {
     error(py, Kind::Input, message)
@@ -81,9 +106,10 @@ pub fn input_error(py: Python<'_>, message: impl Into<String>) -> PyErr {
 /// The class of a core error.
 pub fn core_kind(e: &CoreError) -> Kind {
     match e {
-        CoreError::WrongLength { .. } | CoreError::NonFinite { .. } | CoreError::NotUnitQuaternion { .. } => {
-            Kind::Input
-        }
+        CoreError::WrongLength { .. }
+        | CoreError::NonFinite { .. }
+        | CoreError::NotUnitQuaternion { .. }
+        | CoreError::DataMismatch { .. } => Kind::Input,
         CoreError::UnknownFrame(_) | CoreError::UnknownJoint(_) | CoreError::FrameOutOfRange(_) => Kind::UnknownName,
         CoreError::NotPositiveDefinite { .. } | CoreError::SingularTaskSpace { .. } => Kind::Numerical,
         CoreError::Model(_) => Kind::ModelFile,
@@ -94,18 +120,26 @@ pub fn core_error(py: Python<'_>, e: CoreError) -> PyErr {
     error(py, core_kind(&e), e.to_string())
 }
 
-/// A file import error (URDF, storage, ExternalLoads); a missing file also carries `errno` and `filename` like an `OSError`.
+/// A `ModelFileNotFoundError` that also carries `errno`, `strerror` and `filename` like an `OSError`.
+fn not_found(py: Python<'_>, message: String, path: &str, source: &std::io::Error) -> PyErr {
+    let err = error(py, Kind::ModelFileNotFound, message);
+    let value = err.value(py);
+    // Best effort: the attributes are plain OSError fields.
+    let _ = value.setattr("errno", source.raw_os_error());
+    let _ = value.setattr("strerror", source.to_string());
+    let _ = value.setattr("filename", path);
+    err
+}
+
+/// A file error (URDF, storage, ExternalLoads) or an inverse-dynamics error. A missing file is a
+/// `ModelFileNotFoundError`; a motion or loads that do not fit the model, and a motion the
+/// processing refuses (too short, not finite, cutoff above Nyquist, empty time range), are
+/// `InputError`s; every other file problem is a `ModelFileError`.
 pub fn io_error(py: Python<'_>, e: IoError) -> PyErr {
     let message = e.to_string();
     match &e {
         IoError::Read { path, source } if source.kind() == std::io::ErrorKind::NotFound => {
-            let err = error(py, Kind::ModelFileNotFound, message);
-            let value = err.value(py);
-            // Best effort: the attributes are plain OSError fields.
-            let _ = value.setattr("errno", source.raw_os_error());
-            let _ = value.setattr("strerror", source.to_string());
-            let _ = value.setattr("filename", path.as_str());
-            err
+            not_found(py, message, path, source)
         }
         IoError::Read { .. }
         | IoError::Xml { .. }
@@ -138,10 +172,54 @@ pub fn io_error(py: Python<'_>, e: IoError) -> PyErr {
         | IoError::MissingElement { .. }
         | IoError::NoDataFile { .. }
         | IoError::MissingForceColumns { .. }
-        | IoError::Osim(_)
-        | IoError::MissingCoordinate { .. }
-        | IoError::NotACoordinate { .. }
-        | IoError::UnknownLoadBody { .. } => error(py, Kind::ModelFile, message),
-        IoError::Processing { .. } => error(py, Kind::Numerical, message),
+        | IoError::NotACoordinate { .. } => error(py, Kind::ModelFile, message),
+        IoError::MissingCoordinate { .. } | IoError::UnknownLoadBody { .. } | IoError::Processing { .. } => {
+            error(py, Kind::Input, message)
+        }
+        IoError::Osim(e) => osim_kind_error(py, e, message),
     }
+}
+
+/// An .osim import error: a missing file is a `ModelFileNotFoundError`, an unknown coordinate
+/// to lock an `InputError` (the argument is wrong, not the file), the rest `ModelFileError`s.
+pub fn osim_error(py: Python<'_>, e: OsimError) -> PyErr {
+    let message = e.to_string();
+    osim_kind_error(py, &e, message)
+}
+
+fn osim_kind_error(py: Python<'_>, e: &OsimError, message: String) -> PyErr {
+    match e {
+        OsimError::Read { path, source } if source.kind() == std::io::ErrorKind::NotFound => {
+            not_found(py, message, path, source)
+        }
+        OsimError::UnknownLock { .. } => error(py, Kind::Input, message),
+        OsimError::Read { .. }
+        | OsimError::Xml { .. }
+        | OsimError::Invalid { .. }
+        | OsimError::Unsupported { .. }
+        | OsimError::Model { .. } => error(py, Kind::ModelFile, message),
+    }
+}
+
+/// A table built from Python arguments that was refused: an unknown column is an
+/// `UnknownNameError`, everything else an `InputError`.
+pub fn table_error(py: Python<'_>, e: TableError) -> PyErr {
+    let kind = match &e {
+        TableError::UnknownColumn { .. } => Kind::UnknownName,
+        TableError::LengthMismatch { .. }
+        | TableError::NonFiniteTime { .. }
+        | TableError::TimeNotIncreasing { .. }
+        | TableError::DuplicateLabel { .. }
+        | TableError::InvalidLabel { .. }
+        | TableError::RowOutOfRange { .. }
+        | TableError::ColumnOutOfRange { .. }
+        | TableError::InvalidInterval { .. }
+        | TableError::OutsideTimeRange { .. }
+        | TableError::EmptySlice { .. }
+        | TableError::Empty
+        | TableError::NonFinite { .. }
+        | TableError::InvalidHeaderKey { .. }
+        | TableError::InvalidHeaderText { .. } => Kind::Input,
+    };
+    error(py, kind, e.to_string())
 }

@@ -3,6 +3,8 @@
 //! The compiled module `osc_gait._osc` behind the Python package `osc_gait` (see
 //! `python/osc_gait/`). A thin layer: numpy arrays in and out, one Rust call per function with
 //! the GIL released, every Rust error raised as a class of the `osc_gait.OscError` hierarchy.
+//! The OpenSim workflow (storage tables, ExternalLoads, inverse dynamics) is in `opensim`, and
+//! reaches Python as `osc_gait.io` and `osc_gait.inverse_dynamics`.
 //! Built by maturin (`pip install ./crates/osc-py`); not a default workspace member, so plain
 //! `cargo test` needs no Python.
 
@@ -10,6 +12,7 @@ mod arrays;
 mod errors;
 mod functions;
 mod model;
+mod opensim;
 
 use pyo3::prelude::*;
 
@@ -18,6 +21,11 @@ fn _osc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<model::PyModel>()?;
     m.add_class::<model::PyData>()?;
+    m.add_class::<model::PyCoordinate>()?;
+    m.add_class::<model::PyImportSummary>()?;
+    m.add_class::<opensim::PyTable>()?;
+    m.add_class::<opensim::PyExternalLoads>()?;
+    m.add_class::<opensim::PyExternalForce>()?;
     m.add_function(wrap_pyfunction!(functions::crba, m)?)?;
     m.add_function(wrap_pyfunction!(functions::nonlinear_effects, m)?)?;
     m.add_function(wrap_pyfunction!(functions::gravity_torques, m)?)?;
@@ -32,5 +40,9 @@ fn _osc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(functions::potential_energy, m)?)?;
     m.add_function(wrap_pyfunction!(functions::integrate, m)?)?;
     m.add_function(wrap_pyfunction!(functions::difference, m)?)?;
+    m.add_function(wrap_pyfunction!(opensim::read_storage, m)?)?;
+    m.add_function(wrap_pyfunction!(opensim::write_storage, m)?)?;
+    m.add_function(wrap_pyfunction!(opensim::read_external_loads, m)?)?;
+    m.add_function(wrap_pyfunction!(opensim::inverse_dynamics, m)?)?;
     Ok(())
 }

@@ -11,6 +11,7 @@ from conftest import REPO, require_shared
 
 EXAMPLE = REPO / "examples" / "python" / "mass_matrix.py"
 README_EXAMPLE = Path(__file__).resolve().parents[1] / "README_example.py"
+README_OPENSIM_EXAMPLE = Path(__file__).resolve().parents[1] / "README_opensim_example.py"
 
 
 def run(args: list[str], cwd: Path, env: dict[str, str] | None = None) -> str:
@@ -31,16 +32,25 @@ def test_mass_matrix_example(tmp_path: Path) -> None:
     assert lines[-1] == "J(foot_r) shape: (6, 20)"
 
 
-def test_readme_example(tmp_path: Path) -> None:
+def run_readme_snippet(snippet: Path, shared: Path, tmp_path: Path) -> str:
     """Run from the repository root, where the README's relative path `../shared` holds; if the
     shared folder is elsewhere ($OSC_SHARED), the same text with that path substituted."""
-    shared = require_shared("models", "gait20.urdf").parents[1]
-    text = README_EXAMPLE.read_text()
     if (REPO / ".." / "shared").resolve() == shared.resolve():
-        out = run([str(README_EXAMPLE)], cwd=REPO)
-    else:
-        moved = tmp_path / "README_example.py"
-        moved.write_text(text.replace('"../shared/', f'"{shared.as_posix()}/'))
-        out = run([str(moved)], cwd=REPO)
+        return run([str(snippet)], cwd=REPO)
+    moved = tmp_path / snippet.name
+    moved.write_text(snippet.read_text().replace('"../shared', f'"{shared.as_posix()}'))
+    return run([str(moved)], cwd=REPO)
+
+
+def test_readme_example(tmp_path: Path) -> None:
+    shared = require_shared("models", "gait20.urdf").parents[1]
+    out = run_readme_snippet(README_EXAMPLE, shared, tmp_path)
     assert "nq=21 nv=20 M(20, 20) J(6, 20)" in out
     assert "right knee torque:" in out
+
+
+def test_readme_opensim_example(tmp_path: Path) -> None:
+    shared = require_shared("data", "opensim-gait2392").parents[1]
+    out = run_readme_snippet(README_OPENSIM_EXAMPLE, shared, tmp_path)
+    assert "nv=20 rows=91 columns=20" in out
+    assert "peak right knee moment:" in out

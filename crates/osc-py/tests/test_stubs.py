@@ -14,6 +14,7 @@ import pytest
 
 import osc_gait
 import osc_gait._osc as _osc
+import osc_gait.io
 from conftest import REPO
 
 STUB = Path(str(importlib.resources.files("osc_gait") / "_osc.pyi"))
@@ -65,7 +66,9 @@ def test_stub_names_match_runtime() -> None:
     runtime = {n for n in dir(_osc) if not n.startswith("_")}
     assert set(stub) == runtime
     assert set(_osc.__all__) == set(stub) | {"__version__"}
-    assert set(osc_gait.__all__) >= set(_osc.__all__)
+    # Everything compiled is public: at the top level, or (the file readers) in osc_gait.io.
+    assert set(osc_gait.__all__) | set(osc_gait.io.__all__) >= set(_osc.__all__)
+    assert set(osc_gait.io.__all__) <= set(_osc.__all__)
 
 
 def test_stub_signatures_match_runtime() -> None:
@@ -90,7 +93,13 @@ def test_stub_signatures_match_runtime() -> None:
 
 def test_examples_type_check(tmp_path: Path) -> None:
     pytest.importorskip("mypy", reason="mypy is not installed (pip install 'osc_gait[test]')")
-    files = [REPO / "examples" / "python" / "mass_matrix.py", Path(__file__).resolve().parents[1] / "README_example.py"]
+    crate = Path(__file__).resolve().parents[1]
+    files = [
+        REPO / "examples" / "python" / "mass_matrix.py",
+        crate / "README_example.py",
+        crate / "README_opensim_example.py",
+        Path(__file__).resolve().parent / "test_opensim.py",  # the OpenSim API as the tests use it
+    ]
     done = subprocess.run(
         [sys.executable, "-m", "mypy", "--strict", "--cache-dir", str(tmp_path / "cache"), *map(str, files)],
         cwd=tmp_path,

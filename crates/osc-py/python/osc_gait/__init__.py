@@ -16,6 +16,16 @@ q = [x y z qx qy qz qw] and v = [linear; angular] in the base frame; Jacobians, 
 and bias accelerations are in world axes at the frame origin unless ``reference="local"``.
 Index q and v by joint name with ``model.idx_q(name)`` and ``model.idx_v(name)``.
 
+OpenSim models: ``Model.from_osim(path, lock=None)`` imports an .osim file; q and v then follow
+``model.coordinate_names`` (``model.coordinates`` and ``model.import_summary`` say what the file
+held). ``osc_gait.io`` reads and writes storage files (.mot/.sto) as ``Table``s and reads
+ExternalLoads files; ``inverse_dynamics(model, motion, external_loads)`` reproduces OpenSim's
+inverse-dynamics tool::
+
+    model = osc.Model.from_osim("subject01_simbody.osim")
+    tau = osc.inverse_dynamics(model, "subject01_walk1_ik.mot", "subject01_walk1_grf.xml")
+    tau.column("knee_angle_r_moment")
+
 Arrays in: anything numpy reads as a 1-D array of real numbers; float64 contiguous arrays are
 read without a copy. Arrays out: fresh float64 numpy arrays. The GIL is released during each
 computation. Errors: see ``osc_gait.OscError`` and its subclasses.
@@ -31,8 +41,11 @@ from ._errors import (
     OscError,
     UnknownNameError,
 )
+from . import io
 from ._osc import (
+    Coordinate,
     Data,
+    ImportSummary,
     Model,
     __version__,
     center_of_mass,
@@ -45,6 +58,7 @@ from ._osc import (
     frame_velocity,
     gravity_torques,
     integrate,
+    inverse_dynamics,
     kinetic_energy,
     nonlinear_effects,
     potential_energy,
@@ -55,6 +69,8 @@ __all__ = [
     "__version__",
     "Model",
     "Data",
+    "Coordinate",
+    "ImportSummary",
     "crba",
     "nonlinear_effects",
     "gravity_torques",
@@ -69,6 +85,8 @@ __all__ = [
     "potential_energy",
     "integrate",
     "difference",
+    "inverse_dynamics",
+    "io",
     "OscError",
     "InputError",
     "UnknownNameError",

@@ -7,13 +7,24 @@ class                      also a                   raised for
 ``InputError``             ``ValueError``           wrong length, shape or dtype (complex, str,
                                                     bool, object), NaN or inf, a quaternion that is
                                                     not unit, a bad ``reference``, a ``Data`` of
-                                                    another model
-``UnknownNameError``       ``KeyError``             a frame or joint name the model does not have
-``ModelFileError``         --                       a model file that cannot be read or is not a
-                                                    valid, supported URDF (the message names the
-                                                    file, and the line or element at fault)
-``ModelFileNotFoundError`` ``ModelFileError``,      a model file that does not exist (``filename``
-                           ``FileNotFoundError``    and ``errno`` are set)
+                                                    another model; a ``lock`` naming a coordinate
+                                                    the .osim model does not have; a ``Table``
+                                                    that cannot be built (lengths, labels, times);
+                                                    ``inverse_dynamics`` on a model not imported
+                                                    from .osim, with a motion lacking one of the
+                                                    model's coordinates, loads on a body the
+                                                    model does not have, a bad ``lowpass_hz`` or
+                                                    ``time_range``, or a motion the processing
+                                                    refuses (too short, not finite)
+``UnknownNameError``       ``KeyError``             a frame, joint or table column name that does
+                                                    not exist
+``ModelFileError``         --                       a file (URDF, .osim, storage .mot/.sto,
+                                                    ExternalLoads .xml) that cannot be read or
+                                                    written, or is not valid and supported (the
+                                                    message names the file, and the line or
+                                                    element at fault)
+``ModelFileNotFoundError`` ``ModelFileError``,      a file to read that does not exist
+                           ``FileNotFoundError``    (``filename`` and ``errno`` are set)
 ``NumericalError``         --                       a numerical failure: mass matrix not positive
                                                     definite, singular task-space matrix
 =========================  =======================  =============================================
@@ -38,11 +49,12 @@ class OscError(Exception):
 
 
 class InputError(OscError, ValueError):
-    """An argument does not fit the model: wrong length, shape or dtype, NaN/inf, non-unit quaternion."""
+    """An argument does not fit the model: wrong length, shape or dtype, NaN/inf, non-unit quaternion,
+    an unknown coordinate to lock, a motion without a column for a coordinate of the model."""
 
 
 class UnknownNameError(OscError, KeyError):
-    """A frame or joint name that the model does not have."""
+    """A frame or joint name that the model does not have, or a column a table does not have."""
 
     def __str__(self) -> str:
         # KeyError shows repr(key); the message is a sentence, shown as it is.
@@ -50,11 +62,11 @@ class UnknownNameError(OscError, KeyError):
 
 
 class ModelFileError(OscError):
-    """A model file that cannot be read or does not describe a valid, supported model."""
+    """A file (model, storage, ExternalLoads) that cannot be read or written, or is not valid and supported."""
 
 
 class ModelFileNotFoundError(ModelFileError, FileNotFoundError):
-    """A model file that does not exist."""
+    """A file to read (model, storage, ExternalLoads) that does not exist."""
 
     def __str__(self) -> str:
         # OSError would format "[Errno 2] ...: 'path'"; the message already names the file.

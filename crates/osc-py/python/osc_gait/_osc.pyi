@@ -4,11 +4,15 @@ Shapes: nq = ``model.nq``, nv = ``model.nv``. Every array argument accepts what 
 1-D array of real numbers (float64 C-contiguous arrays are read without a copy); wrong length,
 shape or dtype, NaN and inf raise ``InputError``; unknown frame names ``UnknownNameError``.
 Every returned array is a fresh float64 array.
+
+OpenSim: ``Model.from_osim`` (q and v follow ``coordinate_names``), ``Table`` and the file
+functions (re-exported by ``osc_gait.io``), ``inverse_dynamics``. Missing files raise
+``ModelFileNotFoundError``, malformed ones ``ModelFileError``.
 """
 
 import os
-from collections.abc import Mapping
-from typing import Literal, TypeAlias, final
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any, Literal, TypeAlias, final
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -17,6 +21,11 @@ __all__ = [
     "__version__",
     "Model",
     "Data",
+    "Coordinate",
+    "ImportSummary",
+    "Table",
+    "ExternalLoads",
+    "ExternalForce",
     "crba",
     "nonlinear_effects",
     "gravity_torques",
@@ -31,6 +40,10 @@ __all__ = [
     "potential_energy",
     "integrate",
     "difference",
+    "read_storage",
+    "write_storage",
+    "read_external_loads",
+    "inverse_dynamics",
 ]
 
 __version__: str
@@ -39,13 +52,16 @@ _Array: TypeAlias = NDArray[np.float64]
 """Every array returned: float64, C-contiguous, owned by the caller."""
 _Reference: TypeAlias = Literal["world_aligned", "local"]
 """Axes of Jacobians, velocities and accelerations: world axes, or the frame's own."""
+_Path: TypeAlias = str | os.PathLike[str]
+_Lock: TypeAlias = Mapping[str, float | None] | Iterable[str]
+"""Coordinates to weld: {name: value (None: the default)}, or names (each at its default)."""
 
 @final
 class Model:
     """A kinematic tree with inertias, frames and gravity; immutable and shareable."""
 
     @staticmethod
-    def from_urdf(path: str | os.PathLike[str], floating_base: bool) -> Model:
+    def from_urdf(path: _Path, floating_base: bool) -> Model:
         """Loads a URDF file; ``floating_base=True`` adds a free flyer "root_joint" (q: 7, v: 6).
 
         Raises ``ModelFileNotFoundError`` for a missing file, ``ModelFileError`` for an
@@ -56,9 +72,39 @@ class Model:
     def from_urdf_string(text: str, floating_base: bool, origin: str = "<string>") -> Model:
         """Builds a model from URDF text; ``origin`` names it in error messages."""
 
+    @staticmethod
+    def from_osim(path: _Path, lock: _Lock | None = None) -> Model:
+        """Loads an OpenSim 4.x model (.osim); q and v follow ``coordinate_names`` (nq == nv).
+
+        ``lock`` welds coordinates: ``{name: value}`` [rad or m; None: the default] or a list of
+        names (at their defaults); coordinates locked in the file are welded too. Muscles, other
+        forces, geometry and controllers are skipped (``import_summary.skipped``).
+
+        Raises ``ModelFileNotFoundError`` for a missing file, ``ModelFileError`` for an
+        unreadable, malformed or unsupported one, ``InputError`` for a ``lock`` naming a
+        coordinate the model does not have (the message lists its coordinates).
+        """
+
+    @staticmethod
+    def from_osim_string(text: str, lock: _Lock | None = None, origin: str = "<string>") -> Model:
+        """Builds a model from .osim text, as ``from_osim``; ``origin`` names it in error messages."""
+
     @property
     def name(self) -> str:
-        """The model's name (the URDF robot name)."""
+        """The model's name (the URDF robot name, the .osim Model name)."""
+
+    @property
+    def coordinate_names(self) -> list[str]:
+        """Dof names in v order: the free coordinates of an .osim model (q follows them too);
+        for a URDF model the joint names ("root_joint_vx" … "root_joint_wz" for a free flyer)."""
+
+    @property
+    def coordinates(self) -> list[Coordinate]:
+        """Every coordinate of the .osim file (locked ones included), in file order; [] for URDF."""
+
+    @property
+    def import_summary(self) -> ImportSummary | None:
+        """What the .osim import kept, welded and skipped; None for a URDF model."""
 
     @property
     def nq(self) -> int:
@@ -107,6 +153,179 @@ class Data:
     """The preallocated workspace of one model; pass it only with that model."""
 
     def __new__(cls, model: Model) -> Data: ...
+
+_MotionType: TypeAlias = Literal["rotational", "translational", "coupled"]
+
+@final
+class Coordinate:
+    """One coordinate of an .osim model, as the file defines it (read-only)."""
+
+    @property
+    def name(self) -> str:
+        """The coordinate's name (in ``model.coordinate_names`` unless locked)."""
+
+    @property
+    def joint(self) -> str:
+        """The joint it belongs to."""
+
+    @property
+    def default_value(self) -> float:
+        """``<default_value>`` [rad or m]."""
+
+    @property
+    def range(self) -> tuple[float, float]:
+        """``<range>`` (min, max) [rad or m]; (-inf, inf) when absent."""
+
+    @property
+    def clamped(self) -> bool:
+        """``<clamped>`` (not enforced by osc)."""
+
+    @property
+    def locked(self) -> bool:
+        """Welded in this model (locked in the file or by ``lock=``): not a dof."""
+
+    @property
+    def locked_value(self) -> float | None:
+        """The value it is welded at; None if free."""
+
+    @property
+    def locked_in_file(self) -> bool:
+        """``<locked>`` in the file."""
+
+    @property
+    def motion_type(self) -> _MotionType:
+        """OpenSim's motion type: rotational (rad), translational (m) or coupled."""
+
+    @property
+    def dof(self) -> int | None:
+        """Its index in q and v; None if locked."""
+
+@final
+class ImportSummary:
+    """What an .osim import kept, welded and skipped (read-only)."""
+
+    @property
+    def skipped(self) -> list[str]:
+        """Elements not imported, one line per set, e.g. "ForceSet (forces): 92 × Thelen2003Muscle"."""
+
+    @property
+    def locked(self) -> list[tuple[str, float]]:
+        """The welded coordinates with their values [rad or m], in file order."""
+
+    @property
+    def bodies(self) -> int:
+        """Bodies imported (ground excluded)."""
+
+    @property
+    def markers(self) -> int:
+        """Markers imported (each a frame named after it)."""
+
+@final
+class Table:
+    """A time series with named columns: what a storage file (.mot/.sto) holds. Immutable.
+
+    ``time`` (n,) strictly increasing and finite [s]; ``labels`` unique names without whitespace
+    (not "time"); ``data`` (n, len(labels)), rows by time. ``in_degrees``: the rotational columns
+    are in degrees (values are never converted). Bad arguments raise ``InputError``.
+    """
+
+    def __new__(
+        cls, time: ArrayLike, labels: Iterable[str], data: ArrayLike, name: str = "", in_degrees: bool = False
+    ) -> Table: ...
+    @property
+    def time(self) -> _Array:
+        """The times [s], shape (n,)."""
+
+    @property
+    def labels(self) -> list[str]:
+        """The column labels, time excluded."""
+
+    @property
+    def name(self) -> str:
+        """The table's name (a storage file's first header line; "" if none)."""
+
+    @property
+    def in_degrees(self) -> bool:
+        """Whether the rotational columns are in degrees (the ``inDegrees`` header)."""
+
+    @property
+    def header(self) -> dict[str, str]:
+        """The file's other ``key=value`` header entries, in file order."""
+
+    @property
+    def description(self) -> list[str]:
+        """The header's free-text lines."""
+
+    def to_numpy(self) -> _Array:
+        """The data, shape (n, len(labels)), without the time column."""
+
+    def column(self, name: str) -> _Array:
+        """The column labelled ``name``, shape (n,); ``UnknownNameError`` if there is none."""
+
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame`` indexed by time (index name "time"), one column per label;
+        ``attrs`` holds "name", "in_degrees", "header". ``ImportError`` without pandas."""
+
+    def __len__(self) -> int:
+        """Number of rows (time samples)."""
+
+@final
+class ExternalForce:
+    """One ``<ExternalForce>`` of an ExternalLoads file (read-only)."""
+
+    @property
+    def name(self) -> str: ...
+    @property
+    def enabled(self) -> bool:
+        """False when the file disables it."""
+
+    @property
+    def applied_to_body(self) -> str:
+        """The body it acts on."""
+
+    @property
+    def force_expressed_in_body(self) -> str:
+        """Frame of the force and torque vectors ("ground" by default)."""
+
+    @property
+    def point_expressed_in_body(self) -> str:
+        """Frame of the point of application ("ground" by default)."""
+
+    @property
+    def force_identifier(self) -> str | None:
+        """Prefix of the force columns (``ground_force_v`` → ``ground_force_vx/vy/vz``)."""
+
+    @property
+    def point_identifier(self) -> str | None:
+        """Prefix of the point columns; None: the body's origin."""
+
+    @property
+    def torque_identifier(self) -> str | None:
+        """Prefix of the torque columns; None: no torque."""
+
+@final
+class ExternalLoads:
+    """An ExternalLoads file with its force data (``read_external_loads``); immutable."""
+
+    @property
+    def name(self) -> str:
+        """The ``name`` attribute of ``<ExternalLoads>``."""
+
+    @property
+    def path(self) -> str:
+        """The ExternalLoads file it was read from."""
+
+    @property
+    def data_path(self) -> str:
+        """The data file, ``<datafile>`` resolved against the XML file's folder."""
+
+    @property
+    def forces(self) -> list[ExternalForce]:
+        """The ``<ExternalForce>`` objects, in file order."""
+
+    @property
+    def data(self) -> Table:
+        """The force data."""
 
 def crba(model: Model, data: Data, q: ArrayLike) -> _Array:
     """Mass matrix M(q), shape (nv, nv)."""
@@ -173,3 +392,32 @@ def integrate(model: Model, data: Data, q: ArrayLike, v: ArrayLike, dt: float) -
 
 def difference(model: Model, data: Data, q0: ArrayLike, q1: ArrayLike) -> _Array:
     """q1 ⊖ q0 (the velocity over unit time from q0 to q1), shape (nv,)."""
+
+def read_storage(path: _Path) -> Table:
+    """Reads a storage file (.mot/.sto); values as written (see ``Table.in_degrees``).
+
+    ``ModelFileNotFoundError`` for a missing file, ``ModelFileError`` for a malformed one.
+    """
+
+def write_storage(path: _Path, table: Table) -> None:
+    """Writes a storage file (OpenSim's Storage style; numbers read back bit for bit)."""
+
+def read_external_loads(path: _Path) -> ExternalLoads:
+    """Reads an ExternalLoads .xml file and its data file (relative to the XML's folder)."""
+
+def inverse_dynamics(
+    model: Model,
+    motion: Table | _Path,
+    external_loads: ExternalLoads | _Path | None = None,
+    lowpass_hz: float | None = 6.0,
+    time_range: tuple[float, float] | Sequence[float] | None = None,
+) -> Table:
+    """Generalized forces along a measured motion, as OpenSim's InverseDynamicsTool.
+
+    ``model`` from ``Model.from_osim``; ``motion`` a Table or storage-file path with a column per
+    free coordinate (degrees if ``in_degrees``); ``external_loads`` an ``ExternalLoads`` or the
+    path of its .xml; ``lowpass_hz`` the coordinates' low-pass cutoff (None or negative: none);
+    ``time_range`` (t_start, t_end) [s] to report. Returns columns ``<coordinate>_moment`` [N·m]
+    or ``_force`` [N] in ``coordinate_names`` order. ``InputError`` for a URDF model, a missing
+    coordinate column, loads on an unknown body, bad ``lowpass_hz``/``time_range``.
+    """
