@@ -5,7 +5,8 @@ mod common;
 
 use common::{random_configuration, rel_err, Rng};
 use osc::core::{crba, frame_placement, rnea, Data, JointKind};
-use osc::io::osim::{load_osim, parse_osim, MotionType, OsimError};
+use osc::io::osim::{load_osim, parse_osim, MotionType};
+use osc::io::IoError;
 use std::path::PathBuf;
 
 fn data_dir() -> Option<PathBuf> {
@@ -71,7 +72,7 @@ fn locking_the_lumbar_gives_the_papers_20_dof_model() {
     }
     // Unknown names are refused, naming the model's coordinates.
     let e = load_osim(dir.join("subject01_simbody.osim"), &[("lumbar_twist".into(), None)]).unwrap_err();
-    assert!(matches!(&e, OsimError::UnknownLock { name, .. } if name == "lumbar_twist"), "{e}");
+    assert!(matches!(&e, IoError::UnknownLock { name, .. } if name == "lumbar_twist"), "{e}");
     assert!(e.to_string().contains("lumbar_extension"), "{e}");
 }
 
@@ -194,7 +195,7 @@ fn a_pin_joint_equals_the_custom_joint_that_rotates_about_z() {
     }
 }
 
-fn err_of(text: &str) -> OsimError {
+fn err_of(text: &str) -> IoError {
     parse_osim(text, &[], "probe.osim").unwrap_err()
 }
 
@@ -203,14 +204,14 @@ fn malformed_xml_names_the_line() {
     let text = one_joint(&format!(r#"<PinJoint name="j">{FRAMES}{}</PinJnt>"#, coords(&["a"])));
     let e = err_of(&text);
     let line = 1 + text.lines().position(|l| l.contains("</PinJnt>")).unwrap();
-    assert!(matches!(&e, OsimError::Xml { line: l, .. } if *l == line), "{e}");
+    assert!(matches!(&e, IoError::Xml { line: l, .. } if *l == line), "{e}");
     assert!(e.to_string().contains(&format!("probe.osim:{line}:")), "{e}");
 }
 
 #[test]
 fn unknown_joint_and_function_types_are_named() {
     let e = err_of(&one_joint(&format!(r#"<ZigzagJoint name="zz">{FRAMES}</ZigzagJoint>"#)));
-    assert!(matches!(&e, OsimError::Unsupported { name, .. } if name == "zz") && e.to_string().contains("ZigzagJoint"), "{e}");
+    assert!(matches!(&e, IoError::UnsupportedElement { name, .. } if name == "zz") && e.to_string().contains("ZigzagJoint"), "{e}");
     let axes = r#"<SpatialTransform><TransformAxis name="rotation1"><coordinates>a</coordinates><axis>0 0 1</axis><StepFunction name="function"/></TransformAxis></SpatialTransform>"#;
     let e = err_of(&one_joint(&format!(r#"<CustomJoint name="j">{FRAMES}{}{axes}</CustomJoint>"#, coords(&["a"]))));
     assert!(e.to_string().contains("StepFunction"), "{e}");
@@ -231,7 +232,7 @@ fn bad_inertia_and_mass_are_refused() {
     let e = err_of(&one_joint(&format!(r#"<PinJoint name="j">{FRAMES}{}</PinJoint>"#, coords(&["a"]))).replace("<mass>2</mass>", "<mass>-2</mass>"));
     assert!(e.to_string().contains("negative"), "{e}");
     let e = err_of(&one_joint(&format!(r#"<PinJoint name="j">{FRAMES}{}</PinJoint>"#, coords(&["a"]))).replace("0.03 0.02 0.04", "0.01 0.01 0.04"));
-    assert!(matches!(&e, OsimError::Invalid { .. }) && e.to_string().contains("triangle"), "{e}");
+    assert!(matches!(&e, IoError::InvalidElement { .. }) && e.to_string().contains("triangle"), "{e}");
 }
 
 #[test]
@@ -241,7 +242,7 @@ fn coordinate_coupler_constraints_are_refused() {
         r#"</JointSet><ConstraintSet name="constraintset"><objects><CoordinateCouplerConstraint name="cc"/></objects></ConstraintSet>"#,
     );
     let e = err_of(&text);
-    assert!(matches!(&e, OsimError::Unsupported { name, .. } if name == "cc") && e.to_string().contains("CoordinateCouplerConstraint"), "{e}");
+    assert!(matches!(&e, IoError::UnsupportedElement { name, .. } if name == "cc") && e.to_string().contains("CoordinateCouplerConstraint"), "{e}");
 }
 
 #[test]
@@ -258,5 +259,5 @@ fn a_joint_with_the_ground_as_child_is_refused() {
         "<socket_parent>/ground</socket_parent><translation>0 0.2 0</translation>",
     );
     let e = err_of(&one_joint(&format!(r#"<PinJoint name="j">{frames}{}</PinJoint>"#, coords(&["a"]))));
-    assert!(matches!(&e, OsimError::Unsupported { name, .. } if name == "j") && e.to_string().contains("reversed"), "{e}");
+    assert!(matches!(&e, IoError::UnsupportedElement { name, .. } if name == "j") && e.to_string().contains("reversed"), "{e}");
 }

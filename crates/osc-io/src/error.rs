@@ -81,8 +81,10 @@ pub enum IoError {
     },
 
     // --- OpenSim models (.osim) ---------------------------------------------------------------
-    #[error(transparent)]
-    Osim(#[from] crate::osim::OsimError),
+    #[error("{path}:{line}: {kind} '{name}' is not supported ({why})")]
+    UnsupportedElement { path: String, line: usize, kind: String, name: String, why: String },
+    #[error("{path}: unknown coordinate '{name}' to lock (the model's coordinates: {known})")]
+    UnknownLock { path: String, name: String, known: String },
 
     // --- Inverse dynamics ----------------------------------------------------------------------
     #[error("{path}: the motion has no column for the model's coordinate '{coordinate}' (model '{model}')")]

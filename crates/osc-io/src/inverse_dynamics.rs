@@ -75,7 +75,14 @@ pub fn inverse_dynamics(
     let processing = OpenSimIdProcessing::new(motion.time(), settings.lowpass_hz).map_err(|e| filter_err("coordinates", e))?;
     let refs: Vec<&[f64]> = columns.iter().map(|(x, _)| x.as_slice()).collect();
     let splines: Vec<SmoothingSpline> = processing.splines(&refs).map_err(|e| filter_err("coordinates", e))?;
-    let (t0, t1) = settings.time_range.unwrap_or((motion.time()[0], motion.time()[motion.nrows() - 1]));
+    let (first, last) = (motion.time()[0], motion.time()[motion.nrows() - 1]);
+    let (t0, t1) = settings.time_range.unwrap_or((first, last));
+    if !(t0 <= t1 && t0 <= last && t1 >= first) {
+        return Err(IoError::Processing {
+            what: "time range".into(),
+            message: format!("[{t0}, {t1}] s does not overlap the motion's [{first}, {last}] s"),
+        });
+    }
     let times = processing.report_times(t0, t1);
     if times.is_empty() {
         return Err(IoError::Processing { what: "time range".into(), message: format!("no sample of the motion in [{t0}, {t1}] s") });

@@ -12,6 +12,7 @@
 //! Locking: a coordinate locked in the file or by the caller is welded at its value; an axis it
 //! drives becomes the constant `f(value)`, and a joint left without coordinates becomes a weld.
 
+use crate::error::IoError;
 use crate::xml_tree::{self, Element};
 use osc_core::spatial::{Inertia, Matrix3, Se3, Vector3};
 use osc_core::{
@@ -20,33 +21,6 @@ use osc_core::{
 };
 use std::collections::HashMap;
 use std::path::Path;
-use thiserror::Error;
-
-/// Why an .osim file could not be imported; each names the file, and where it can the element
-/// and its line.
-#[derive(Debug, Error)]
-pub enum OsimError {
-    #[error("{path}: cannot read the file: {source}")]
-    Read {
-        path: String,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error("{path}:{line}: XML error: {message}")]
-    Xml { path: String, line: usize, message: String },
-    #[error("{path}:{line}: <{element}>: {message}")]
-    Invalid { path: String, line: usize, element: String, message: String },
-    #[error("{path}:{line}: {kind} '{name}' is not supported ({why})")]
-    Unsupported { path: String, line: usize, kind: String, name: String, why: String },
-    #[error("{path}: unknown coordinate '{0}' to lock (the model's coordinates: {1})", .name, .known)]
-    UnknownLock { path: String, name: String, known: String },
-    #[error("{path}: {source}")]
-    Model {
-        path: String,
-        #[source]
-        source: osc_core::Error,
-    },
-}
 
 /// How a coordinate moves, as OpenSim reports it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -100,16 +74,16 @@ impl OsimModel {
 pub type Locks = [(String, Option<f64>)];
 
 /// Loads an .osim file, welding the coordinates in `lock` (and those locked in the file).
-pub fn load_osim(path: impl AsRef<Path>, lock: &Locks) -> Result<OsimModel, OsimError> {
+pub fn load_osim(path: impl AsRef<Path>, lock: &Locks) -> Result<OsimModel, IoError> {
     let path = path.as_ref();
     let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| OsimError::Read { path: shown.clone(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| IoError::Read { path: shown.clone(), source })?;
     parse_osim(&text, lock, &shown)
 }
 
 /// As [`load_osim`], from text; `origin` names it in errors.
-pub fn parse_osim(text: &str, lock: &Locks, origin: &str) -> Result<OsimModel, OsimError> {
-    let root = xml_tree::parse(text).map_err(|e| OsimError::Xml { path: origin.into(), line: e.line, message: e.message })?;
+pub fn parse_osim(text: &str, lock: &Locks, origin: &str) -> Result<OsimModel, IoError> {
+    let root = xml_tree::parse(text).map_err(|e| IoError::Xml { path: origin.into(), line: e.line, message: e.message })?;
     Importer { path: origin }.import(&root, lock)
 }
 
@@ -132,15 +106,15 @@ struct RawJoint<'e> {
 }
 
 impl<'a> Importer<'a> {
-    fn invalid(&self, el: &Element, message: impl Into<String>) -> OsimError {
-        OsimError::Invalid { path: self.path.into(), line: el.line, element: element_label(el), message: message.into() }
+    fn invalid(&self, el: &Element, message: impl Into<String>) -> IoError {
+        IoError::InvalidElement { path: self.path.into(), line: el.line, element: element_label(el), message: message.into() }
     }
 
-    fn model_err(&self, source: impl Into<osc_core::Error>) -> OsimError {
-        OsimError::Model { path: self.path.into(), source: source.into() }
+    fn model_err(&self, source: impl Into<osc_core::Error>) -> IoError {
+        IoError::Model { path: self.path.into(), source: source.into() }
     }
 
-    fn import(&self, root: &Element, lock: &Locks) -> Result<OsimModel, OsimError> {
+    fn import(&self, root: &Element, lock: &Locks) -> Result<OsimModel, IoError> {
         let model_el = if root.name == "OpenSimDocument" { root.child("Model") } else { (root.name == "Model").then_some(root) }
             .ok_or_else(|| self.invalid(root, "no <Model> element: not an OpenSim model file"))?;
         let name = model_el.attr("name").unwrap_or("model");
@@ -212,7 +186,7 @@ impl<'a> Importer<'a> {
             }
         }
         for (n, v) in lock {
-            let c = coordinates.iter().find(|c| &c.name == n).ok_or_else(|| OsimError::UnknownLock {
+            let c = coordinates.iter().find(|c| &c.name == n).ok_or_else(|| IoError::UnknownLock {
                 path: self.path.into(),
                 name: n.clone(),
                 known: coordinates.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(", "),
@@ -283,8 +257,8 @@ impl<'a> Importer<'a> {
         Ok(OsimModel { model, coordinates, summary })
     }
 
-    fn unsupported(&self, el: &Element, kind: &str, why: &str) -> OsimError {
-        OsimError::Unsupported {
+    fn unsupported(&self, el: &Element, kind: &str, why: &str) -> IoError {
+        IoError::UnsupportedElement {
             path: self.path.into(),
             line: el.line,
             kind: format!("{kind} <{}>", el.name),
@@ -293,36 +267,36 @@ impl<'a> Importer<'a> {
         }
     }
 
-    fn name_of(&self, el: &Element) -> Result<String, OsimError> {
+    fn name_of(&self, el: &Element) -> Result<String, IoError> {
         el.attr("name").map(str::to_string).ok_or_else(|| self.invalid(el, "has no name attribute"))
     }
 
-    fn text(&self, el: &Element, child: &str) -> Result<String, OsimError> {
+    fn text(&self, el: &Element, child: &str) -> Result<String, IoError> {
         el.child(child).map(|c| c.text.clone()).ok_or_else(|| self.invalid(el, format!("has no <{child}>")))
     }
 
-    fn numbers(&self, el: &Element) -> Result<Vec<f64>, OsimError> {
+    fn numbers(&self, el: &Element) -> Result<Vec<f64>, IoError> {
         el.text
             .split_whitespace()
             .map(|t| t.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| self.invalid(el, format!("'{t}' is not a finite number"))))
             .collect()
     }
 
-    fn number(&self, el: &Element) -> Result<f64, OsimError> {
+    fn number(&self, el: &Element) -> Result<f64, IoError> {
         match self.numbers(el)?.as_slice() {
             [v] => Ok(*v),
             other => Err(self.invalid(el, format!("expected one number, found {}", other.len()))),
         }
     }
 
-    fn vec3(&self, el: &Element) -> Result<Vector3<f64>, OsimError> {
+    fn vec3(&self, el: &Element) -> Result<Vector3<f64>, IoError> {
         match self.numbers(el)?.as_slice() {
             [x, y, z] => Ok(Vector3::new(*x, *y, *z)),
             other => Err(self.invalid(el, format!("expected 3 numbers, found {}", other.len()))),
         }
     }
 
-    fn flag(&self, el: &Element, child: &str) -> Result<bool, OsimError> {
+    fn flag(&self, el: &Element, child: &str) -> Result<bool, IoError> {
         match el.child(child).map(|c| c.text.as_str()) {
             None | Some("false") | Some("0") => Ok(false),
             Some("true") | Some("1") => Ok(true),
@@ -330,7 +304,7 @@ impl<'a> Importer<'a> {
         }
     }
 
-    fn body_inertia(&self, b: &Element) -> Result<Inertia, OsimError> {
+    fn body_inertia(&self, b: &Element) -> Result<Inertia, IoError> {
         let mass_el = b.child("mass").ok_or_else(|| self.invalid(b, "has no <mass>"))?;
         let mass = self.number(mass_el)?;
         if mass < 0.0 {
@@ -351,7 +325,7 @@ impl<'a> Importer<'a> {
     }
 
     /// An offset frame's placement (translation, then body-fixed X-Y-Z orientation).
-    fn offset_placement(&self, f: &Element) -> Result<Se3, OsimError> {
+    fn offset_placement(&self, f: &Element) -> Result<Se3, IoError> {
         let t = f.child("translation").map(|e| self.vec3(e)).transpose()?.unwrap_or_default();
         let o = f.child("orientation").map(|e| self.vec3(e)).transpose()?.unwrap_or_default();
         let rot = osc_core::joint::axis_rotation(&Vector3::x(), o.x)
@@ -361,7 +335,7 @@ impl<'a> Importer<'a> {
     }
 
     /// Resolves a joint's frame socket: a frame of the joint's `<frames>`, or a path to a body.
-    fn resolve_frame(&self, j: &Element, socket: &str) -> Result<(String, Se3), OsimError> {
+    fn resolve_frame(&self, j: &Element, socket: &str) -> Result<(String, Se3), IoError> {
         let target = self.text(j, socket)?;
         let local = j.child("frames").into_iter().flat_map(|f| f.children.iter()).find(|f| f.attr("name") == Some(last_segment(&target)));
         match local {
@@ -376,7 +350,7 @@ impl<'a> Importer<'a> {
         }
     }
 
-    fn raw_joint<'e>(&self, j: &'e Element) -> Result<RawJoint<'e>, OsimError> {
+    fn raw_joint<'e>(&self, j: &'e Element) -> Result<RawJoint<'e>, IoError> {
         let name = self.name_of(j)?;
         let (parent_body, parent_offset) = self.resolve_frame(j, "socket_parent_frame")?;
         let (child_body, child_offset) = self.resolve_frame(j, "socket_child_frame")?;
@@ -408,7 +382,7 @@ impl<'a> Importer<'a> {
         let id = || CoordinateFunction::Linear { slope: 1.0, intercept: 0.0 };
         let zero = || CoordinateFunction::Constant(0.0);
         let (x, y, z) = (Vector3::x(), Vector3::y(), Vector3::z());
-        let need = |n: usize| -> Result<(), OsimError> {
+        let need = |n: usize| -> Result<(), IoError> {
             if coordinates.len() == n {
                 Ok(())
             } else {
@@ -473,8 +447,9 @@ impl<'a> Importer<'a> {
             }
             _ => return Err(self.unsupported(j, "joint type", "known: CustomJoint, PinJoint, WeldJoint, FreeJoint, BallJoint, GimbalJoint, UniversalJoint, SliderJoint, PlanarJoint")),
         };
-        // Motion type as OpenSim assigns it: from the first axis the coordinate drives, by that
-        // axis's kind when its function is linear, else coupled.
+        // Motion type from the first axis the coordinate drives: that axis's kind when its
+        // function is linear, else coupled. (OpenSim's CustomJoint rule differs in details: it
+        // looks at rotation axes with slope-1 linear functions; on gait2392 both agree.)
         for c in coordinates.iter_mut() {
             c.motion = match axes.iter().position(|(_, cn, _)| cn.as_deref() == Some(c.name.as_str())) {
                 Some(k) if matches!(axes[k].2, CoordinateFunction::Linear { .. }) => {
@@ -487,7 +462,7 @@ impl<'a> Importer<'a> {
     }
 
     /// The osc joint for a raw joint, locks applied: a coupled joint, or a weld.
-    fn joint_kind(&self, j: &RawJoint, locked: &HashMap<String, f64>) -> Result<(JointKind, Se3), OsimError> {
+    fn joint_kind(&self, j: &RawJoint, locked: &HashMap<String, f64>) -> Result<(JointKind, Se3), IoError> {
         let free: Vec<&CoordinateInfo> = j.coordinates.iter().filter(|c| !locked.contains_key(&c.name)).collect();
         let mut axes = Vec::with_capacity(6);
         for (axis, cn, f) in &j.axes {
@@ -516,8 +491,8 @@ impl<'a> Importer<'a> {
     }
 
     /// An OpenSim function element.
-    fn function(&self, f: &Element) -> Result<CoordinateFunction, OsimError> {
-        let spline = |ends| -> Result<CoordinateFunction, OsimError> {
+    fn function(&self, f: &Element) -> Result<CoordinateFunction, IoError> {
+        let spline = |ends| -> Result<CoordinateFunction, IoError> {
             let xs = self.numbers(f.child("x").ok_or_else(|| self.invalid(f, "has no <x>"))?)?;
             let ys = self.numbers(f.child("y").ok_or_else(|| self.invalid(f, "has no <y>"))?)?;
             let s = CubicSpline::new(&xs, &ys, ends).map_err(|e| self.invalid(f, e.to_string()))?;

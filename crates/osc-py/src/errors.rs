@@ -1,11 +1,10 @@
 //! The one exception hierarchy of `osc_gait`, defined in Python (`osc_gait/_errors.py`, so that
 //! classes can also derive from `ValueError`, `KeyError` and `FileNotFoundError`) and raised from
-//! here with the Rust error's message. Every `osc_core::Error`, `osc_io::IoError`, `OsimError` and
+//! here with the Rust error's message. Every `osc_core::Error`, `osc_io::IoError` and
 //! `TableError` variant is mapped explicitly, so a new variant fails to compile until it is given
 //! a Python class.
 
 use osc_core::Error as CoreError;
-use osc_io::osim::OsimError;
 use osc_io::table::TableError;
 use osc_io::IoError;
 use pyo3::exceptions::PyRuntimeError;
@@ -172,32 +171,13 @@ pub fn io_error(py: Python<'_>, e: IoError) -> PyErr {
         | IoError::MissingElement { .. }
         | IoError::NoDataFile { .. }
         | IoError::MissingForceColumns { .. }
-        | IoError::NotACoordinate { .. } => error(py, Kind::ModelFile, message),
-        IoError::MissingCoordinate { .. } | IoError::UnknownLoadBody { .. } | IoError::Processing { .. } => {
-            error(py, Kind::Input, message)
-        }
-        IoError::Osim(e) => osim_kind_error(py, e, message),
-    }
-}
-
-/// An .osim import error: a missing file is a `ModelFileNotFoundError`, an unknown coordinate
-/// to lock an `InputError` (the argument is wrong, not the file), the rest `ModelFileError`s.
-pub fn osim_error(py: Python<'_>, e: OsimError) -> PyErr {
-    let message = e.to_string();
-    osim_kind_error(py, &e, message)
-}
-
-fn osim_kind_error(py: Python<'_>, e: &OsimError, message: String) -> PyErr {
-    match e {
-        OsimError::Read { path, source } if source.kind() == std::io::ErrorKind::NotFound => {
-            not_found(py, message, path, source)
-        }
-        OsimError::UnknownLock { .. } => error(py, Kind::Input, message),
-        OsimError::Read { .. }
-        | OsimError::Xml { .. }
-        | OsimError::Invalid { .. }
-        | OsimError::Unsupported { .. }
-        | OsimError::Model { .. } => error(py, Kind::ModelFile, message),
+        | IoError::NotACoordinate { .. }
+        | IoError::UnsupportedElement { .. } => error(py, Kind::ModelFile, message),
+        // The argument is wrong, not the file.
+        IoError::UnknownLock { .. }
+        | IoError::MissingCoordinate { .. }
+        | IoError::UnknownLoadBody { .. }
+        | IoError::Processing { .. } => error(py, Kind::Input, message),
     }
 }
 

@@ -3,7 +3,7 @@
 //! of one model), and the small read-only records `Coordinate` and `ImportSummary`.
 
 use crate::arrays::vector_out;
-use crate::errors::{core_error, error, input_error, io_error, osim_error, py_repr, repr_of, type_name, Kind};
+use crate::errors::{core_error, error, input_error, io_error, py_repr, repr_of, type_name, Kind};
 use numpy::PyArray1;
 use osc_io::osim::{load_osim, parse_osim, MotionType, OsimModel};
 use osc_io::urdf::{load_urdf, parse_urdf, RootJoint};
@@ -134,7 +134,7 @@ impl PyModel {
     #[pyo3(signature = (path, lock = None))]
     fn from_osim(py: Python<'_>, path: PathBuf, lock: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let locks = read_locks(lock)?;
-        let osim = py.detach(move || load_osim(&path, &locks)).map_err(|e| osim_error(py, e))?;
+        let osim = py.detach(move || load_osim(&path, &locks)).map_err(|e| io_error(py, e))?;
         Ok(Self::from_osim_model(osim))
     }
 
@@ -143,7 +143,7 @@ impl PyModel {
     #[pyo3(signature = (text, lock = None, origin = "<string>"))]
     fn from_osim_string(py: Python<'_>, text: &str, lock: Option<&Bound<'_, PyAny>>, origin: &str) -> PyResult<Self> {
         let locks = read_locks(lock)?;
-        let osim = py.detach(|| parse_osim(text, &locks, origin)).map_err(|e| osim_error(py, e))?;
+        let osim = py.detach(|| parse_osim(text, &locks, origin)).map_err(|e| io_error(py, e))?;
         Ok(Self::from_osim_model(osim))
     }
 
