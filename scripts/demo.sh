@@ -6,8 +6,10 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/env.sh"
 echo "== Rust example"
 cargo run --locked --release --example gait20_mass_matrix
+cargo run --locked --release --example subject01_inverse_dynamics
 echo "== Python package into $repo/.venv"
 [ -x "$repo/.venv/bin/python" ] || python3 -m venv "$repo/.venv"
 "$repo/.venv/bin/python" -m pip install --disable-pip-version-check --progress-bar off --quiet "$repo/crates/osc-py"
 echo "== Python example"
 "$repo/.venv/bin/python" "$repo/examples/python/mass_matrix.py"
+(cd "$repo" && "$repo/.venv/bin/python" "$repo/crates/osc-py/README_opensim_example.py")
