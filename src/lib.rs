@@ -6,6 +6,7 @@
 
 pub use osc_core as core;
 pub use osc_io as io;
+pub use osc_contact as contact;
 
 pub mod prelude {
     pub use osc_core::spatial::{Force, Inertia, Motion, Se3};

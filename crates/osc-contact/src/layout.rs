@@ -1,0 +1,144 @@
+//! Where the contact points sit: explicit points on named bodies, or the default sole layout of
+//! 8 points per foot (6 on the heel body, 2 on the toes body), computed from the model.
+
+use crate::error::{ContactError, Result};
+use osc_core::spatial::Vector3;
+use osc_core::{forward_kinematics, get_frame_placement, Data, Model};
+
+/// A contact point: a position in the frame of a named body (or any frame of the model).
+/// For the sphere law the position is the sphere's centre.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointSpec {
+    /// A frame name of the model (an .osim body such as `calcn_r`, a URDF link).
+    pub frame: String,
+    /// Position in that frame \[m\].
+    pub position: Vector3<f64>,
+}
+
+impl PointSpec {
+    pub fn new(frame: &str, position: [f64; 3]) -> Self {
+        PointSpec { frame: frame.to_string(), position: position.into() }
+    }
+}
+
+/// One medial–lateral pair of sole points: `forward` and `half_width` are fractions of the
+/// heel-to-MTP length `L` (see [`SoleLayout`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolePair {
+    /// Distance ahead of the heel origin, as a fraction of `L`.
+    pub forward: f64,
+    /// Half the distance between the two points, as a fraction of `L`.
+    pub half_width: f64,
+    /// The pair belongs to the toes body (else to the heel body).
+    pub on_toes: bool,
+}
+
+/// The default sole layout: 4 pairs of points (8 per foot; 16 for two feet, as the paper).
+///
+/// Computed from the model alone, at its neutral configuration: `up` is `−g/|g|` expressed in
+/// the heel body's frame, `m` the toes body's origin (the MTP joint) in the heel frame,
+/// `forward = (m − (m·up) up)/L` with `L = |m − (m·up) up|`, `lateral = forward × up`. Point
+/// `k` of a pair is at
+///
+/// `forward_k L · forward ± half_width_k L · lateral − sole_depth · up`   (heel frame),
+///
+/// then, for pairs on the toes, expressed in the toes frame (at the neutral MTP angle). The
+/// sole plane thus lies `sole_depth` below the heel-body origin, parallel to the ground of the
+/// neutral pose. Order: the pairs in order, each `−lateral` first.
+///
+/// Defaults (fractions of `L`): heel (0.10, ±0.12), midfoot (0.50, ±0.15), metatarsal heads
+/// (0.90, ±0.20) on the heel body; toes (1.22, ±0.15) on the toes body; `sole_depth = 0`. For
+/// OpenSim's gait2392 (`calcn_*`, `toes_*`: x forward, y up, z right; origin of the calcaneus
+/// at the heel, of the toes at the MTP joint) `up = y`, `forward ≈ x`, `lateral = z`. In
+/// subject01's `calcn_r`, L = 0.1836 m and the points are, in mm, (18, 0, ∓22), (92, 0, ∓28),
+/// (165, 0, ∓37), and on `toes_r` (40, 2, ∓28) (the MTP is 2 mm below the heel origin).
+///
+/// `sole_depth` depends on the subject's feet and shoes. In the subject01 treadmill trial the
+/// `calcn` origin is 52–60 mm above the belt (y = −0.0075 m) in foot-flat, so its loaded sole
+/// is that far below the origin: set `sole_depth` accordingly (minus the penetration the law
+/// needs under load) rather than rely on the default.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoleLayout {
+    pub pairs: [SolePair; 4],
+    /// Distance of the sole plane below the heel-body origin, along `up` \[m\].
+    pub sole_depth: f64,
+}
+
+impl Default for SoleLayout {
+    fn default() -> Self {
+        SoleLayout {
+            pairs: [
+                SolePair { forward: 0.10, half_width: 0.12, on_toes: false },
+                SolePair { forward: 0.50, half_width: 0.15, on_toes: false },
+                SolePair { forward: 0.90, half_width: 0.20, on_toes: false },
+                SolePair { forward: 1.22, half_width: 0.15, on_toes: true },
+            ],
+            sole_depth: 0.0,
+        }
+    }
+}
+
+impl SoleLayout {
+    /// The default layout with another sole depth \[m\].
+    pub fn with_sole_depth(mut self, sole_depth: f64) -> Self {
+        self.sole_depth = sole_depth;
+        self
+    }
+
+    /// The 8 points of one foot, `lift` \[m\] above the sole plane (the sphere radius for the
+    /// sphere law, so that the spheres touch it; 0 for point laws).
+    pub fn points(&self, model: &Model, foot: &str, heel: &str, toes: &str, lift: f64) -> Result<Vec<PointSpec>> {
+        let err = |reason: String| ContactError::Layout { foot: foot.to_string(), reason };
+        if !self.sole_depth.is_finite() || !lift.is_finite() {
+            return Err(err(format!("sole depth {} and lift {} must be finite", self.sole_depth, lift)));
+        }
+        for (k, p) in self.pairs.iter().enumerate() {
+            if !(p.forward.is_finite() && p.half_width.is_finite() && p.half_width >= 0.0) {
+                return Err(err(format!(
+                    "pair {k}: forward {} must be finite, half width {} finite and ≥ 0",
+                    p.forward, p.half_width
+                )));
+            }
+        }
+        let frame = |name: &str| {
+            model
+                .frame_id(name)
+                .map_err(|_| ContactError::UnknownBody { name: name.to_string(), model: model.name().to_string() })
+        };
+        let (fh, ft) = (frame(heel)?, frame(toes)?);
+        let g = model.gravity();
+        let gn = g.norm();
+        if gn.is_nan() || gn <= 0.0 {
+            return Err(err("the model has no gravity, so the layout has no 'up'".into()));
+        }
+        let mut data = Data::new(model);
+        forward_kinematics(model, &mut data, &model.neutral())?;
+        let o_h = get_frame_placement(model, &data, fh)?;
+        let o_t = get_frame_placement(model, &data, ft)?;
+        let up = o_h.rot.transpose() * (-g / gn);
+        let h_t = o_h.inverse() * o_t;
+        let m = h_t.trans;
+        let along = m - up * m.dot(&up);
+        let l = along.norm();
+        if l.is_nan() || l <= 1e-4 {
+            return Err(err(format!(
+                "the toes origin of '{toes}' is not ahead of the heel origin of '{heel}' (distance along the sole {l} m)"
+            )));
+        }
+        let fwd = along / l;
+        let lat = fwd.cross(&up);
+        let t_h = h_t.inverse();
+        let mut out = Vec::with_capacity(8);
+        for p in &self.pairs {
+            for side in [-1.0, 1.0] {
+                let x = fwd * (p.forward * l) + lat * (side * p.half_width * l) + up * (lift - self.sole_depth);
+                if p.on_toes {
+                    out.push(PointSpec { frame: toes.to_string(), position: t_h.transform_point(&x) });
+                } else {
+                    out.push(PointSpec { frame: heel.to_string(), position: x });
+                }
+            }
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,260 @@
+//! A foot treated as one rigid body (its MTP held at the angle it had when the points were
+//! captured): its contact wrench at a given pose and twist, with the analytic derivatives the
+//! foot-trajectory optimisation needs.
+//!
+//! Pose `X = (R, o)` of the foot frame, twist `V = [v; ω]` (world axes at the frame origin, as
+//! `get_frame_velocity(.., LocalWorldAligned)`). Pose derivatives are taken with respect to the
+//! world-aligned perturbation `ξ = [δp; δθ]`: `X(ξ) = (exp([δθ]×) R, o + δp)`, `V` held fixed.
+//!
+//! For a point `b` of the foot frame: `s = R b`, `c = o + s`, `h = n·(c − p_g)`, application
+//! point `x = c + (β + γ h) n`, arm `r = x − o`, material velocity `u = v + ω × r`,
+//! `ḣ = n·u`, slip `w = (1 − n nᵀ) u − v_belt`, tangential position `p_t = x − n n·(x − p_g)`,
+//! force `f = F_n n + F_t`, wrench about the frame origin `[Σ f; Σ r × f]`. With
+//! `Dc = [1, −\[s\]×]`, `Dh = nᵀ Dc`, `Dx = Dc + γ n Dh`, `Dr = Dx − [1, 0]`, `Du = [ω]× Dr`,
+//! `D(r × f) = −[f]× Dr + [r]× Df`; and in V, `Du = [1, −[r]×]`. The law's partial
+//! derivatives ([`crate::PointJacobian`]) close the chain.
+
+use crate::contact_model::{ContactModel, ContactState, FootId};
+use crate::error::{ContactError, Result};
+use crate::law::PointState;
+use crate::output::{GroundReaction, PointContact};
+use nalgebra::{Matrix3x6, Matrix6, RowVector6};
+use osc_core::spatial::{skew, Force, Matrix3, Motion, Se3, Vector3};
+use osc_core::{get_frame_placement, Data, Model};
+
+/// About which point [`RigidFoot::evaluate`] reports the wrench and its derivatives.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum WrenchPoint {
+    /// The foot frame's origin `o` (moving with the pose): METHOD §2's `w_k`.
+    FootOrigin,
+    /// A point fixed in the world (a force plate's origin, the measured COP).
+    World(Vector3<f64>),
+}
+
+/// A foot's contact points expressed in its reference frame, for evaluation at any pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigidFoot {
+    foot: FootId,
+    name: String,
+    /// Global index of the foot's first point (its points are contiguous).
+    first: usize,
+    /// The points (sphere centres for the sphere law) in the foot frame \[m\].
+    local: Vec<Vector3<f64>>,
+}
+
+/// What [`RigidFoot::evaluate`] writes, allocated once by [`FootEvaluation::new`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct FootEvaluation {
+    /// The wrench on the foot about the requested point (world axes).
+    pub wrench: Force,
+    /// The same wrench about the world origin.
+    pub wrench_at_world_origin: Force,
+    /// The force-plate summary.
+    pub grf: GroundReaction,
+    /// `∂wrench/∂ξ`, 6 × 6, rows `[force; moment]`, columns `[δp; δθ]`.
+    pub d_pose: Matrix6<f64>,
+    /// `∂wrench/∂V`, 6 × 6, columns `[v; ω]`.
+    pub d_twist: Matrix6<f64>,
+    /// Per point.
+    pub points: Vec<PointContact>,
+}
+
+impl FootEvaluation {
+    pub fn new(foot: &RigidFoot) -> Self {
+        FootEvaluation {
+            wrench: Force::zero(),
+            wrench_at_world_origin: Force::zero(),
+            grf: GroundReaction::default(),
+            d_pose: Matrix6::zeros(),
+            d_twist: Matrix6::zeros(),
+            points: vec![PointContact::default(); foot.local.len()],
+        }
+    }
+}
+
+impl ContactModel {
+    /// The foot's points in its reference frame, from the placements in `data` (so the toes sit
+    /// at the MTP angle of that configuration).
+    pub fn rigid_foot(&self, model: &Model, data: &Data, foot: FootId) -> Result<RigidFoot> {
+        let f = self.foot(foot)?;
+        let mut r =
+            RigidFoot { foot, name: f.name.clone(), first: f.points.start, local: vec![Vector3::zeros(); f.points.len()] };
+        r.update(self, model, data)?;
+        Ok(r)
+    }
+}
+
+impl RigidFoot {
+    pub fn foot(&self) -> FootId {
+        self.foot
+    }
+
+    /// The points in the foot frame \[m\].
+    pub fn points(&self) -> &[Vector3<f64>] {
+        &self.local
+    }
+
+    /// Recaptures the points from the placements in `data` (after the MTP angle changed).
+    pub fn update(&mut self, contact: &ContactModel, model: &Model, data: &Data) -> Result<()> {
+        contact.check_model(model)?;
+        contact.check_data(data)?;
+        let f = contact.foot(self.foot)?;
+        if self.local.len() != f.points.len() {
+            return Err(ContactError::PointCountMismatch { what: "rigid foot", expected: f.points.len(), got: self.local.len() });
+        }
+        let o_m_f = get_frame_placement(model, data, f.frame)?;
+        let f_m_o = o_m_f.inverse();
+        for (k, p) in contact.points()[f.points.clone()].iter().enumerate() {
+            self.local[k] = f_m_o.transform_point(&data.o_m_i[p.joint].transform_point(&p.local));
+        }
+        Ok(())
+    }
+
+    /// Sets this foot's part of `state` for the foot at `pose`: set points at the points'
+    /// positions on the plane, not sliding.
+    pub fn reset_state(&self, contact: &ContactModel, pose: &Se3, state: &mut ContactState) -> Result<()> {
+        self.check_state(contact, state)?;
+        for (k, b) in self.local.iter().enumerate() {
+            let c = pose.transform_point(b);
+            let (_, _, kin) = contact.point_kinematics(&c, &Motion::zero());
+            state.points[self.first + k] = PointState { set_point: kin.tangential_position, sliding: 0.0 };
+        }
+        Ok(())
+    }
+
+    /// Advances this foot's part of `state` over `dt` after an evaluation `eval`.
+    pub fn advance_state(&self, contact: &ContactModel, state: &mut ContactState, eval: &FootEvaluation, dt: f64) -> Result<()> {
+        self.check_state(contact, state)?;
+        self.check_eval(eval)?;
+        if !(dt.is_finite() && dt >= 0.0) {
+            return Err(ContactError::InvalidTimeStep(dt));
+        }
+        let belt = contact.ground().belt_velocity();
+        for (k, pc) in eval.points.iter().enumerate() {
+            contact.law().advance(&mut state.points[self.first + k], &pc.kinematics, &pc.force, belt, dt);
+        }
+        Ok(())
+    }
+
+    /// `state` is a state of the contact model this foot came from (its points fit in it).
+    fn check_state(&self, contact: &ContactModel, state: &ContactState) -> Result<()> {
+        contact.check_state(state)?;
+        let f = contact.foot(self.foot)?;
+        if f.points.start != self.first || f.points.len() != self.local.len() {
+            return Err(ContactError::PointCountMismatch { what: "rigid foot", expected: f.points.len(), got: self.local.len() });
+        }
+        Ok(())
+    }
+
+    fn check_eval(&self, eval: &FootEvaluation) -> Result<()> {
+        if eval.points.len() != self.local.len() {
+            return Err(ContactError::PointCountMismatch {
+                what: "foot evaluation",
+                expected: self.local.len(),
+                got: eval.points.len(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The contact wrench on the foot at `pose` with twist `twist` (see the module docs) about
+    /// `about`, its force-plate summary, and `∂wrench/∂ξ`, `∂wrench/∂V`. Allocates nothing.
+    pub fn evaluate(
+        &self,
+        contact: &ContactModel,
+        pose: &Se3,
+        twist: &Motion,
+        state: &ContactState,
+        about: WrenchPoint,
+        out: &mut FootEvaluation,
+    ) -> Result<()> {
+        self.check_state(contact, state)?;
+        self.check_eval(out)?;
+        let finite =
+            pose.rot.iter().chain(pose.trans.iter()).chain(twist.lin.iter()).chain(twist.ang.iter()).all(|x| x.is_finite());
+        if !finite {
+            return Err(ContactError::NonFinitePose(self.name.clone()));
+        }
+        let law = contact.law();
+        let ground = contact.ground();
+        let n = *ground.normal();
+        let nt = n.transpose();
+        let (beta, gamma) = law.application_offset();
+        let o = pose.trans;
+        let (v, w_ang) = (twist.lin, twist.ang);
+        // The twist about the world origin, for the point kinematics.
+        let v_origin = Motion::new(v - w_ang.cross(&o), w_ang);
+        let id = Matrix3::identity();
+        let mut i0 = Matrix3x6::zeros();
+        i0.fixed_view_mut::<3, 3>(0, 0).copy_from(&id);
+        let wx = skew(&w_ang);
+        let (mut f_sum, mut m_sum) = (Vector3::zeros(), Vector3::zeros());
+        let (mut df, mut dm) = (Matrix3x6::zeros(), Matrix3x6::zeros());
+        let (mut dfv, mut dmv) = (Matrix3x6::zeros(), Matrix3x6::zeros());
+        let mut centre = Vector3::zeros();
+        for (k, b) in self.local.iter().enumerate() {
+            let s = pose.rot * b;
+            let c = o + s;
+            let (x, u, kin) = contact.point_kinematics(&c, &v_origin);
+            let (pf, jac) = law.force_jacobian(&kin, &state.points[self.first + k]);
+            let f = n * pf.normal + pf.tangential;
+            let r = x - o;
+            f_sum += f;
+            m_sum += r.cross(&f);
+            centre += x;
+            out.points[k] = PointContact { position: x, velocity: u, kinematics: kin, force: pf, force_world: f };
+            debug_assert!((x - (c + n * (beta + gamma * kin.height))).norm() < 1e-12);
+
+            // Pose derivatives (3 × 6 blocks, columns [δp; δθ]).
+            let mut dc = i0;
+            dc.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&s)));
+            let dh: RowVector6<f64> = nt * dc;
+            let dx = dc + n * dh * gamma;
+            let dr = dx - i0;
+            let du = wx * dr;
+            let dhd: RowVector6<f64> = nt * du;
+            let dw = du - n * dhd;
+            let dpt = dx - n * (nt * dx);
+            let dfi = n * (dh * jac.dn_dh + dhd * jac.dn_dhdot)
+                + jac.dt_dh * dh
+                + jac.dt_dhdot * dhd
+                + jac.dt_dpos * dpt
+                + jac.dt_dslip * dw;
+            df += dfi;
+            dm += -skew(&f) * dr + skew(&r) * dfi;
+
+            // Twist derivatives (columns [v; ω]).
+            let mut duv = i0;
+            duv.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&r)));
+            let dhdv: RowVector6<f64> = nt * duv;
+            let dwv = duv - n * dhdv;
+            let dfvi = n * dhdv * jac.dn_dhdot + jac.dt_dhdot * dhdv + jac.dt_dslip * dwv;
+            dfv += dfvi;
+            dmv += skew(&r) * dfvi;
+        }
+        // About the requested point.
+        match about {
+            WrenchPoint::FootOrigin => {}
+            WrenchPoint::World(p) => {
+                let op = skew(&(o - p));
+                m_sum += (o - p).cross(&f_sum);
+                dm += op * df - skew(&f_sum) * i0;
+                dmv += op * dfv;
+            }
+        }
+        let wrench = Force::new(f_sum, m_sum);
+        let at_origin = match about {
+            WrenchPoint::FootOrigin => wrench.about_origin_from_point(&o),
+            WrenchPoint::World(p) => wrench.about_origin_from_point(&p),
+        };
+        out.wrench = wrench;
+        out.wrench_at_world_origin = at_origin;
+        centre /= self.local.len().max(1) as f64;
+        out.grf = GroundReaction::from_wrench(ground, &at_origin, contact.cop_threshold(), &centre);
+        out.d_pose.fixed_view_mut::<3, 6>(0, 0).copy_from(&df);
+        out.d_pose.fixed_view_mut::<3, 6>(3, 0).copy_from(&dm);
+        out.d_twist.fixed_view_mut::<3, 6>(0, 0).copy_from(&dfv);
+        out.d_twist.fixed_view_mut::<3, 6>(3, 0).copy_from(&dmv);
+        Ok(())
+    }
+}
