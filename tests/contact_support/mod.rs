@@ -4,23 +4,12 @@
 
 use osc::core::spatial::{Inertia, Matrix3, Se3, Vector3};
 use osc::core::{JointKind, Model, ModelBuilder};
-use std::path::PathBuf;
 
 pub const G: f64 = 9.80665;
 
-/// The shared data folder (`$OSC_SHARED`, else `../shared`), `None` with a message if absent.
-pub fn shared_dir() -> Option<PathBuf> {
-    let dir = match std::env::var_os("OSC_SHARED").filter(|s| !s.is_empty()) {
-        Some(d) => PathBuf::from(d),
-        None => PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared"),
-    };
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("SKIPPED: shared data folder {} not found (set OSC_SHARED to point at it)", dir.display());
-        None
-    }
-}
+#[path = "../common/mod.rs"]
+mod common;
+pub use common::shared_dir;
 
 /// subject01's scaled gait2392 model (23 dof), if the shared data is there.
 pub fn subject01() -> Option<Model> {
