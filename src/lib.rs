@@ -7,6 +7,7 @@
 pub use osc_core as core;
 pub use osc_io as io;
 pub use osc_contact as contact;
+pub use osc_opt as opt;
 
 pub mod prelude {
     pub use osc_core::spatial::{Force, Inertia, Motion, Se3};
@@ -17,3 +18,4 @@ pub mod prelude {
     };
     pub use osc_io::urdf::{load_urdf, RootJoint};
 }
+

@@ -1,0 +1,90 @@
+//! Smooth differentiation of a pose trajectory (METHOD §5, last step): quintic smoothing splines
+//! on the position and on the rotation vector `φ(t) = log(R(t) R_refᵀ)` of a chart centred on a
+//! reference rotation (the middle sample's), so the rotation is handled on SO(3):
+//! `R = exp([φ]×) R_ref`, `ω = J_l(φ) φ̇`, `α = J_l(φ) φ̈ + (d/dt J_l(φ)) φ̇`, with `J_l` the left
+//! Jacobian of SO(3) (its time derivative by a central difference along the spline).
+//! The chart is valid while `|φ| < π`; a foot turns well below that in a stride.
+
+use crate::error::{OptError, Result};
+use nalgebra::Matrix3;
+use osc_core::spatial::{exp3, log3, skew, Motion, Se3, Vector3};
+use osc_io::filter::{smoothing_parameter_for_cutoff, Smoothing, SmoothingSpline};
+
+/// A smoothed pose with its velocity and acceleration (world axes at the frame origin:
+/// `lin` = ṗ, p̈; `ang` = ω, ω̇).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootMotion {
+    pub pose: Se3,
+    pub velocity: Motion,
+    pub acceleration: Motion,
+}
+
+/// The left Jacobian of SO(3): `d/dt exp([φ]×) = [J_l(φ) φ̇]× exp([φ]×)`.
+pub fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
+    let t2 = phi.norm_squared();
+    let t = t2.sqrt();
+    let (a, b) = if t < 1e-4 {
+        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
+    } else {
+        ((1.0 - t.cos()) / t2, (t - t.sin()) / (t2 * t))
+    };
+    let k = skew(phi);
+    Matrix3::identity() + k * a + k * k * b
+}
+
+/// Quintic splines through (or, with `cutoff_hz`, smoothing like a low-pass at that cutoff)
+/// the poses at `time`, evaluated back at `time`. `time` must be uniform when `cutoff_hz` is
+/// given (the cutoff→smoothing-parameter relation assumes it).
+pub fn differentiate(time: &[f64], poses: &[Se3], cutoff_hz: Option<f64>) -> Result<Vec<FootMotion>> {
+    if time.len() != poses.len() || time.len() < 6 {
+        return Err(OptError::BadMeasurement(format!(
+            "differentiate: {} times and {} poses (at least 6 needed)",
+            time.len(),
+            poses.len()
+        )));
+    }
+    let n = time.len();
+    let r_ref = poses[n / 2].rot;
+    let smoothing = match cutoff_hz {
+        None => Smoothing::Interpolate,
+        Some(fc) => {
+            let dt = (time[n - 1] - time[0]) / (n - 1) as f64;
+            Smoothing::Parameter(smoothing_parameter_for_cutoff(dt, fc, 5, 0.5)?)
+        }
+    };
+    let mut cols = vec![vec![0.0; n]; 6];
+    for (k, x) in poses.iter().enumerate() {
+        let phi = log3(&(x.rot * r_ref.transpose()));
+        for j in 0..3 {
+            cols[j][k] = x.trans[j];
+            cols[3 + j][k] = phi[j];
+        }
+    }
+    let splines: Vec<SmoothingSpline> =
+        cols.iter().map(|c| SmoothingSpline::fit(time, c, 5, smoothing)).collect::<std::result::Result<_, _>>()?;
+    let at = |t: f64, d: usize| -> (Vector3<f64>, Vector3<f64>) {
+        (
+            Vector3::new(splines[0].eval(t, d), splines[1].eval(t, d), splines[2].eval(t, d)),
+            Vector3::new(splines[3].eval(t, d), splines[4].eval(t, d), splines[5].eval(t, d)),
+        )
+    };
+    let mut out = Vec::with_capacity(n);
+    let span = time[n - 1] - time[0];
+    for &t in time {
+        let (p, phi) = at(t, 0);
+        let (v, dphi) = at(t, 1);
+        let (a, ddphi) = at(t, 2);
+        let jl = left_jacobian(&phi);
+        // d/dt J_l along the spline, by a central difference.
+        let h = 1e-6 * span.max(1e-3);
+        let (_, phi_p) = at(t + h, 0);
+        let (_, phi_m) = at(t - h, 0);
+        let djl = (left_jacobian(&phi_p) - left_jacobian(&phi_m)) / (2.0 * h);
+        out.push(FootMotion {
+            pose: Se3 { rot: exp3(&phi) * r_ref, trans: p },
+            velocity: Motion::new(v, jl * dphi),
+            acceleration: Motion::new(a, jl * ddphi + djl * dphi),
+        });
+    }
+    Ok(out)
+}

@@ -1,0 +1,169 @@
+//! From OpenSim files to a [`Measurement`]: the measured foot poses by forward kinematics of the
+//! low-passed IK coordinates (OpenSim's ID processing: pad, IIR low-pass forward and backward,
+//! quintic spline), and the measured ground wrenches from the GRF table, both at the solver's
+//! sample rate.
+
+use crate::error::{OptError, Result};
+use crate::settings::Settings;
+use crate::solver::{MeasuredFoot, Measurement};
+use osc_contact::{ContactModel, FootId, FootSpec, Ground, PointSpec, RigidFoot, SoleLayout};
+use osc_core::spatial::{Force, Se3, Vector3};
+use osc_core::{forward_kinematics, get_frame_placement, Data, Model};
+use osc_io::filter::{OpenSimIdProcessing, SmoothingSpline};
+use osc_io::osim::{MotionType, OsimModel};
+use osc_io::table::Table;
+
+/// One foot's columns in an OpenSim GRF table: `{prefix}ground_force_v{x,y,z}` (N),
+/// `{prefix}ground_force_p{x,y,z}` (COP, m) and `{prefix}ground_torque_{x,y,z}` (N·m about the
+/// COP), all in ground; and the foot frame of the model that carries it.
+#[derive(Clone, Debug)]
+pub struct OpenSimFoot {
+    pub frame: String,
+    pub prefix: String,
+}
+
+impl OpenSimFoot {
+    pub fn new(frame: &str, prefix: &str) -> Self {
+        OpenSimFoot { frame: frame.into(), prefix: prefix.into() }
+    }
+    /// gait2392's feet in the contact model's order of `opensim_feet` (right, left):
+    /// `calcn_r` with `ground_*`, `calcn_l` with `1_ground_*`.
+    pub fn gait2392() -> Vec<OpenSimFoot> {
+        vec![OpenSimFoot::new("calcn_r", ""), OpenSimFoot::new("calcn_l", "1_")]
+    }
+}
+
+/// The contact model of gait2392 feet: the default 8-point layout per foot, `settings.sole_depth`
+/// below the calcaneus origin, on `ground` (its belt replaced by the settings'), with the
+/// settings' law; and the rigid feet (points captured at the model's neutral configuration:
+/// subject01's mtp angles are 0 throughout).
+pub fn opensim_contact(model: &Model, settings: &Settings, ground: Ground) -> Result<(ContactModel, Vec<RigidFoot>)> {
+    let ground = ground.with_belt_velocity(settings.belt_velocity)?;
+    let contact = ContactModel::builder()
+        .law(settings.law.clone())
+        .ground(ground)
+        .opensim_feet(SoleLayout::default().with_sole_depth(settings.sole_depth))
+        .build(model)?;
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, &model.neutral()).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+    let feet = (0..contact.feet().len())
+        .map(|k| contact.rigid_foot(model, &data, FootId(k)))
+        .collect::<std::result::Result<_, _>>()?;
+    Ok((contact, feet))
+}
+
+/// As [`opensim_contact`], but each foot's 8 points re-levelled on its body (`calcn_*`, rigid MTP)
+/// so that they lie on a plane parallel to the ground, `settings.sole_depth` below the origin,
+/// when the foot is at `flat[f]` (a measured foot-flat pose of foot `f`). This calibrates the sole
+/// to the measured kinematics: subject01's IK holds subtalar_l at 15°, which rolls the default
+/// layout's sole plane ≈12° against the belt in the left foot's foot-flat.
+pub fn opensim_contact_levelled(
+    model: &Model,
+    settings: &Settings,
+    ground: Ground,
+    flat: &[Se3],
+) -> Result<(ContactModel, Vec<RigidFoot>)> {
+    let names = [("right", "calcn_r", "toes_r"), ("left", "calcn_l", "toes_l")];
+    if flat.len() != names.len() {
+        return Err(OptError::BadMeasurement(format!("{} foot-flat poses for 2 feet", flat.len())));
+    }
+    let n = *ground.normal();
+    let ground = ground.with_belt_velocity(settings.belt_velocity)?;
+    let mut data = Data::new(model);
+    forward_kinematics(model, &mut data, &model.neutral()).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+    let mut builder = ContactModel::builder().law(settings.law.clone()).ground(ground);
+    let lift = match &settings.law {
+        osc_contact::ContactLaw::HuntCrossley(l) => l.radius(),
+        _ => 0.0,
+    };
+    for ((name, heel, toes), x) in names.iter().zip(flat) {
+        let heel_id = model.frame_id(heel).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+        let o_m_h = get_frame_placement(model, &data, heel_id).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+        let h_m_o = o_m_h.inverse();
+        // The default layout's points (sole depth 0) in the heel frame.
+        let probe = ContactModel::builder().foot(FootSpec::default_layout(name, heel, toes)).build(model)?;
+        let up = x.rot.transpose() * n; // the ground normal in the heel frame at foot-flat
+        let pts = probe
+            .points()
+            .iter()
+            .map(|p| {
+                let b = h_m_o.transform_point(&data.o_m_i[p.joint].transform_point(&p.local));
+                let b = b - up * up.dot(&b) - up * (settings.sole_depth - lift);
+                PointSpec::new(heel, [b.x, b.y, b.z])
+            })
+            .collect();
+        builder = builder.foot(FootSpec::explicit(name, heel, pts));
+    }
+    let contact = builder.build(model)?;
+    let feet = (0..contact.feet().len())
+        .map(|k| contact.rigid_foot(model, &data, FootId(k)))
+        .collect::<std::result::Result<_, _>>()?;
+    Ok((contact, feet))
+}
+
+/// The measurement on `[t0, t1]` at `settings.sample_rate`: poses of the `feet` frames from the IK
+/// table `ik` (columns named by coordinate, degrees if it says so), low-passed at `cutoff_hz`
+/// like OpenSim's ID tool; wrenches from `grf` (interpolated linearly, unfiltered), moment about
+/// the world origin.
+pub fn opensim_measurement(
+    osim: &OsimModel,
+    ik: &Table,
+    grf: &Table,
+    feet: &[OpenSimFoot],
+    (t0, t1): (f64, f64),
+    settings: &Settings,
+    cutoff_hz: Option<f64>,
+) -> Result<Measurement> {
+    let model = &osim.model;
+    let bad = |m: String| OptError::BadMeasurement(m);
+    let mut columns = Vec::new();
+    for name in model.dof_names() {
+        let info = osim.coordinate(name).ok_or_else(|| bad(format!("{name} is not a coordinate")))?;
+        let col = ik.column(name).map_err(|e| bad(e.to_string()))?;
+        let s =
+            if ik.in_degrees() && info.motion == MotionType::Rotational { std::f64::consts::PI / 180.0 } else { 1.0 };
+        columns.push(col.iter().map(|x| x * s).collect::<Vec<f64>>());
+    }
+    if model.nq() != model.nv() {
+        return Err(bad("the model has non-scalar joints; OpenSim coordinates cannot be mapped to q".into()));
+    }
+    let refs: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
+    let splines: Vec<SmoothingSpline> = OpenSimIdProcessing::new(ik.time(), cutoff_hz)?.splines(&refs)?;
+    if t1 <= t0 || t1.is_nan() || t0.is_nan() {
+        return Err(bad(format!("empty time range [{t0}, {t1}]")));
+    }
+    let n = ((t1 - t0) * settings.sample_rate).round() as usize + 1;
+    let time: Vec<f64> = (0..n).map(|k| t0 + k as f64 / settings.sample_rate).collect();
+    let grf = grf.resample_linear(&time).map_err(|e| bad(e.to_string()))?;
+    let mut frames = Vec::new();
+    let mut out = Vec::new();
+    for f in feet {
+        frames.push(model.frame_id(&f.frame).map_err(|e| bad(e.to_string()))?);
+        let col = |what: &str, axis: &str| -> Result<Vec<f64>> {
+            Ok(grf.column(&format!("{}{what}{axis}", f.prefix)).map_err(|e| bad(e.to_string()))?.to_vec())
+        };
+        let v = |what: &str| -> Result<[Vec<f64>; 3]> { Ok([col(what, "x")?, col(what, "y")?, col(what, "z")?]) };
+        let (force, point, torque) = (v("ground_force_v")?, v("ground_force_p")?, v("ground_torque_")?);
+        let wrenches = (0..n)
+            .map(|k| {
+                let fv = Vector3::new(force[0][k], force[1][k], force[2][k]);
+                let p = Vector3::new(point[0][k], point[1][k], point[2][k]);
+                let t = Vector3::new(torque[0][k], torque[1][k], torque[2][k]);
+                Force::new(fv, t).about_origin_from_point(&p)
+            })
+            .collect();
+        out.push(MeasuredFoot { poses: Vec::with_capacity(n), wrenches });
+    }
+    let mut data = Data::new(model);
+    let mut q = vec![0.0; model.nq()];
+    for &t in &time {
+        for (k, s) in splines.iter().enumerate() {
+            q[k] = s.eval(t, 0);
+        }
+        forward_kinematics(model, &mut data, &q).map_err(|e| bad(e.to_string()))?;
+        for (f, &frame) in frames.iter().enumerate() {
+            out[f].poses.push(get_frame_placement(model, &data, frame).map_err(|e| bad(e.to_string()))?);
+        }
+    }
+    Ok(Measurement { time, feet: out })
+}

@@ -1,0 +1,254 @@
+//! Settings of the optimisation, through a validated builder ([`SettingsBuilder::build`]).
+
+use crate::error::{OptError, Result};
+use osc_contact::{AndersonLaw, ContactLaw, PointKinematics, PointState};
+use osc_core::spatial::Vector3;
+
+/// What the solver does, fixed once built (see the field docs for units and defaults).
+#[derive(Clone, Debug)]
+pub struct Settings {
+    /// Weight of the position deviation from the measured foot \[1/m²\]. Default 1.
+    pub position_weight: f64,
+    /// Weight of the orientation deviation \[1/rad²\]. Default 0.01 (1 rad weighs as 0.1 m).
+    pub rotation_weight: f64,
+    /// Stance: stop when every force residual is below this \[N\]. Default 1e-3 N.
+    pub force_tolerance: f64,
+    /// Stance: stop when every moment residual (about the measured COP) is below this \[N·m\].
+    /// Default 1e-4 N·m.
+    pub moment_tolerance: f64,
+    /// Stop when the SQP step is below this (position m, rotation rad). Default 1e-9.
+    pub step_tolerance: f64,
+    /// SQP iterations per sample and foot. Default 30.
+    pub max_iterations: usize,
+    /// Trust radius: an SQP step longer than this (norm of `[δp; 0.1 m·δθ]`) is scaled down \[m\].
+    /// Default 0.01 m.
+    pub trust_radius: f64,
+    /// Sample rate of the solution \[Hz\] (measured data are resampled to it by the data
+    /// preparation helpers; the solver itself takes the given time column). Default 600 Hz
+    /// (the subject01 force-plate rate).
+    pub sample_rate: f64,
+    /// The contact law (METHOD §6). Default [`AndersonLaw::default`].
+    pub law: ContactLaw,
+    /// Belt velocity (tangential to the ground) \[m/s\]. Default zero (overground).
+    pub belt_velocity: Vector3<f64>,
+    /// A foot is in stance when its measured normal force exceeds this \[N\]. Default 20 N.
+    pub stance_threshold: f64,
+    /// In swing every contact point stays at least this high above the ground \[m\]. Default:
+    /// the height at which the law, at rest, gives 0.05 N per point ([`Settings::law_clearance`]).
+    pub swing_clearance: f64,
+    /// Stance: the solution stays within this of the measured position, per axis \[m\].
+    /// Default 0.05 m.
+    pub max_position_deviation: f64,
+    /// Stance: … and within this of the measured orientation, per rotation-vector component
+    /// \[rad\]. Default 0.35 rad (20°).
+    pub max_rotation_deviation: f64,
+    /// `None` (default): the stance wrench is a hard equality (a slack with a large weight is
+    /// the fallback where the linearisation is singular). `Some((F, M))`: a penalty instead,
+    /// `½‖r_F/F‖² + ½‖r_M/M‖²` added to the deviation cost, so that directions the wrench hardly
+    /// determines are held by the weights \[N, N·m\].
+    pub wrench_penalty: Option<(f64, f64)>,
+    /// Depth of the sole plane below the heel-body origin for [`crate::opensim_contact`] \[m\].
+    /// Default 0.055 m, for subject01: the calcaneus origin is 52–60 mm above the belt in
+    /// foot-flat, less the ≈1.5 mm the default Anderson law sits above the plane under a
+    /// quarter of body weight per point.
+    pub sole_depth: f64,
+    /// Low-pass cutoff of the smooth differentiation of the solution \[Hz\]; `None`: interpolate.
+    /// Default 20 Hz.
+    pub differentiation_cutoff: Option<f64>,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        SettingsBuilder::new().build().expect("the defaults are valid")
+    }
+}
+
+impl Settings {
+    pub fn builder() -> SettingsBuilder {
+        SettingsBuilder::new()
+    }
+
+    /// The height above the plane at which `law`, at rest and unstretched, gives `force` per
+    /// point (bisection; the sphere law's heights are of the sphere centres).
+    pub fn law_clearance(law: &ContactLaw, force: f64) -> f64 {
+        let f = |h: f64| {
+            let k = PointKinematics {
+                height: h,
+                normal_velocity: 0.0,
+                tangential_position: Vector3::zeros(),
+                slip: Vector3::zeros(),
+            };
+            law.force(&k, &PointState::default()).normal
+        };
+        let (mut lo, mut hi) = (-0.05, 0.2);
+        for _ in 0..100 {
+            let m = 0.5 * (lo + hi);
+            if f(m) > force {
+                lo = m
+            } else {
+                hi = m
+            }
+        }
+        hi
+    }
+}
+
+/// Builder of [`Settings`]; [`SettingsBuilder::build`] checks every value.
+#[derive(Clone, Debug)]
+pub struct SettingsBuilder {
+    s: Settings,
+    clearance: Option<f64>,
+}
+
+impl Default for SettingsBuilder {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl SettingsBuilder {
+    pub fn new() -> Self {
+        SettingsBuilder {
+            s: Settings {
+                position_weight: 1.0,
+                rotation_weight: 0.01,
+                force_tolerance: 1e-3,
+                moment_tolerance: 1e-4,
+                step_tolerance: 1e-9,
+                max_iterations: 30,
+                trust_radius: 0.01,
+                sample_rate: 600.0,
+                law: AndersonLaw::default().into(),
+                belt_velocity: Vector3::zeros(),
+                stance_threshold: 20.0,
+                swing_clearance: f64::NAN,
+                differentiation_cutoff: Some(20.0),
+                sole_depth: 0.055,
+                wrench_penalty: None,
+                max_position_deviation: 0.05,
+                max_rotation_deviation: 0.35,
+            },
+            clearance: None,
+        }
+    }
+    pub fn weights(mut self, position: f64, rotation: f64) -> Self {
+        self.s.position_weight = position;
+        self.s.rotation_weight = rotation;
+        self
+    }
+    pub fn tolerances(mut self, force: f64, moment: f64) -> Self {
+        self.s.force_tolerance = force;
+        self.s.moment_tolerance = moment;
+        self
+    }
+    pub fn step_tolerance(mut self, tol: f64) -> Self {
+        self.s.step_tolerance = tol;
+        self
+    }
+    pub fn max_iterations(mut self, n: usize) -> Self {
+        self.s.max_iterations = n;
+        self
+    }
+    pub fn trust_radius(mut self, r: f64) -> Self {
+        self.s.trust_radius = r;
+        self
+    }
+    pub fn sample_rate(mut self, hz: f64) -> Self {
+        self.s.sample_rate = hz;
+        self
+    }
+    pub fn law(mut self, law: impl Into<ContactLaw>) -> Self {
+        self.s.law = law.into();
+        self
+    }
+    pub fn belt_velocity(mut self, v: Vector3<f64>) -> Self {
+        self.s.belt_velocity = v;
+        self
+    }
+    pub fn stance_threshold(mut self, newtons: f64) -> Self {
+        self.s.stance_threshold = newtons;
+        self
+    }
+    pub fn swing_clearance(mut self, metres: f64) -> Self {
+        self.clearance = Some(metres);
+        self
+    }
+    pub fn max_deviation(mut self, metres: f64, radians: f64) -> Self {
+        self.s.max_position_deviation = metres;
+        self.s.max_rotation_deviation = radians;
+        self
+    }
+    pub fn wrench_penalty(mut self, scales: Option<(f64, f64)>) -> Self {
+        self.s.wrench_penalty = scales;
+        self
+    }
+    pub fn sole_depth(mut self, metres: f64) -> Self {
+        self.s.sole_depth = metres;
+        self
+    }
+    pub fn differentiation_cutoff(mut self, hz: Option<f64>) -> Self {
+        self.s.differentiation_cutoff = hz;
+        self
+    }
+
+    pub fn build(self) -> Result<Settings> {
+        let mut s = self.s;
+        let bad = |name, value, reason| Err(OptError::InvalidSetting { name, value, reason });
+        let pos = |x: f64| x.is_finite() && x > 0.0;
+        if !pos(s.position_weight) {
+            return bad("position_weight", s.position_weight, "must be positive and finite");
+        }
+        if !pos(s.rotation_weight) {
+            return bad("rotation_weight", s.rotation_weight, "must be positive and finite");
+        }
+        if !pos(s.force_tolerance) {
+            return bad("force_tolerance", s.force_tolerance, "must be positive and finite");
+        }
+        if !pos(s.moment_tolerance) {
+            return bad("moment_tolerance", s.moment_tolerance, "must be positive and finite");
+        }
+        if !(s.step_tolerance.is_finite() && s.step_tolerance >= 0.0) {
+            return bad("step_tolerance", s.step_tolerance, "must be non-negative and finite");
+        }
+        if s.max_iterations == 0 {
+            return bad("max_iterations", 0.0, "at least one iteration");
+        }
+        if !pos(s.trust_radius) {
+            return bad("trust_radius", s.trust_radius, "must be positive and finite");
+        }
+        if !pos(s.sample_rate) {
+            return bad("sample_rate", s.sample_rate, "must be positive and finite");
+        }
+        if !s.belt_velocity.iter().all(|x| x.is_finite()) {
+            return bad("belt_velocity", f64::NAN, "must be finite");
+        }
+        if !(s.stance_threshold.is_finite() && s.stance_threshold >= 0.0) {
+            return bad("stance_threshold", s.stance_threshold, "must be non-negative and finite");
+        }
+        if let Some(c) = s.differentiation_cutoff {
+            if !pos(c) || c >= 0.5 * s.sample_rate {
+                return bad("differentiation_cutoff", c, "must be positive and below the Nyquist frequency");
+            }
+        }
+        if !pos(s.max_position_deviation) {
+            return bad("max_position_deviation", s.max_position_deviation, "must be positive and finite");
+        }
+        if !pos(s.max_rotation_deviation) {
+            return bad("max_rotation_deviation", s.max_rotation_deviation, "must be positive and finite");
+        }
+        if let Some((fs, ms)) = s.wrench_penalty {
+            if !(pos(fs) && pos(ms)) {
+                return bad("wrench_penalty", if pos(fs) { ms } else { fs }, "scales must be positive and finite");
+            }
+        }
+        if !s.sole_depth.is_finite() {
+            return bad("sole_depth", s.sole_depth, "must be finite");
+        }
+        s.swing_clearance = match self.clearance {
+            Some(c) if c.is_finite() => c,
+            Some(c) => return bad("swing_clearance", c, "must be finite"),
+            None => Settings::law_clearance(&s.law, 0.05),
+        };
+        Ok(s)
+    }
+}

@@ -1,0 +1,583 @@
+//! The per-sample SQP (METHOD §5): one small QP per foot and iteration, solved by Clarabel.
+
+use crate::error::{OptError, Result};
+use crate::settings::Settings;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT, ZeroConeT,
+};
+use nalgebra::{Matrix6, Vector6};
+use osc_contact::{
+    ContactModel, ContactState, FootEvaluation, GroundReaction, PointContact, PointState, RigidFoot, WrenchPoint,
+};
+use osc_core::spatial::{exp3, log3, skew, Force, Motion, Se3, Vector3};
+use std::time::Instant;
+
+/// Length that makes a rotation comparable to a translation in the trust region \[m/rad\].
+const ROT_LENGTH: f64 = 0.1;
+
+/// One foot's measurement over the samples.
+#[derive(Clone, Debug, Default)]
+pub struct MeasuredFoot {
+    /// The measured foot-frame poses (forward kinematics of the filtered joint angles).
+    pub poses: Vec<Se3>,
+    /// The measured ground wrench on the foot, world axes, moment about the world origin.
+    pub wrenches: Vec<Force>,
+}
+
+/// The data of METHOD §5: sample times and, per foot (in the contact model's foot order), its
+/// measured poses and ground wrenches.
+#[derive(Clone, Debug, Default)]
+pub struct Measurement {
+    /// Sample times \[s\], strictly increasing.
+    pub time: Vec<f64>,
+    pub feet: Vec<MeasuredFoot>,
+}
+
+/// How the SQP of one sample and foot ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SampleStatus {
+    /// Residuals (stance) or step and clearance violation (swing) below tolerance.
+    Converged,
+    /// `max_iterations` reached first; the last iterate is kept.
+    IterationLimit,
+    /// Clarabel found the linearised QP infeasible; the last iterate is kept.
+    Infeasible,
+    /// The steps vanished with the residual above tolerance (a local minimum of the residual).
+    Stalled,
+    /// Clarabel failed otherwise (numerical error, insufficient progress).
+    SolverFailure,
+}
+
+/// The solution of one sample for one foot.
+#[derive(Clone, Debug)]
+pub struct FootSample {
+    /// The optimal foot pose X_opt.
+    pub pose: Se3,
+    /// Its finite-difference twist (world axes at the foot origin), as used in the contact model.
+    pub twist: Motion,
+    /// The measured pose X_exp.
+    pub measured: Se3,
+    /// Stance (measured normal force above the threshold) or swing.
+    pub stance: bool,
+    pub status: SampleStatus,
+    pub iterations: usize,
+    /// `|p_opt − p_exp|` \[m\].
+    pub position_deviation: f64,
+    /// `|log(R_opt R_expᵀ)|` \[rad\].
+    pub rotation_deviation: f64,
+    /// Contact-model minus measured force \[N\] (in swing: the model's force).
+    pub force_residual: Vector3<f64>,
+    /// Contact-model minus measured moment about the measured COP \[N·m\] (swing: about the
+    /// foot origin's projection).
+    pub moment_residual: Vector3<f64>,
+    /// The contact model's force-plate summary at the solution.
+    pub grf: GroundReaction,
+    /// The measured one.
+    pub measured_grf: GroundReaction,
+    /// The contact points at the solution (positions, slip relative to the belt, forces).
+    pub points: Vec<PointContact>,
+}
+
+/// Everything [`FootTrajectorySolver::solve`] returns.
+#[derive(Clone, Debug)]
+pub struct Solution {
+    pub time: Vec<f64>,
+    /// `feet[f][k]`: foot `f` at sample `k`.
+    pub feet: Vec<Vec<FootSample>>,
+    /// Wall time of the solve \[s\].
+    pub wall_time: f64,
+}
+
+/// What the twist of a sample is computed from.
+enum Before {
+    /// The previous sample's solution: finite difference.
+    Pose(Se3),
+    /// The first sample: a fixed twist.
+    Twist(Motion),
+}
+
+impl Before {
+    fn twist(&self, x: &Se3, dt: f64) -> Motion {
+        match self {
+            Before::Pose(p) => twist_between(x, p, dt),
+            Before::Twist(v) => *v,
+        }
+    }
+}
+
+/// The two Clarabel problems of one foot, built once and updated each iteration.
+struct FootQp {
+    /// `J δ = r`.
+    exact: DefaultSolver<f64>,
+    /// `J δ − σ = r`, the fallback where the exact one is infeasible (singular `J`).
+    stance: DefaultSolver<f64>,
+    swing: DefaultSolver<f64>,
+    npts: usize,
+}
+
+fn dense_csc(m: usize, n: usize) -> CscMatrix<f64> {
+    let colptr = (0..=n).map(|j| j * m).collect();
+    let rowval = (0..n).flat_map(|_| 0..m).collect();
+    CscMatrix::new(m, n, colptr, rowval, vec![1.0; m * n])
+}
+
+/// The stance constraint matrix, 18 rows: `J δ (− σ) = r` (zero cone), then the deviation box
+/// `δ ≤ …`, `−δ ≤ …` (nonnegative cone). Columns: δ (8 entries each: J's column, +1, −1), then,
+/// with `slack`, σ (one −1 each).
+fn stance_csc(j: &Matrix6<f64>, slack: bool) -> CscMatrix<f64> {
+    let mut colptr: Vec<usize> = (0..=6).map(|c| c * 8).collect();
+    let mut rowval = Vec::new();
+    for c in 0..6 {
+        rowval.extend(0..6);
+        rowval.extend([6 + c, 12 + c]);
+    }
+    if slack {
+        colptr.extend((1..=6).map(|c| 48 + c));
+        rowval.extend(0..6);
+    }
+    CscMatrix::new(18, if slack { 12 } else { 6 }, colptr, rowval, stance_values(j, slack))
+}
+
+fn stance_values(j: &Matrix6<f64>, slack: bool) -> Vec<f64> {
+    let mut v = Vec::with_capacity(54);
+    for c in 0..6 {
+        v.extend(j.column(c).iter());
+        v.extend([1.0, -1.0]);
+    }
+    if slack {
+        v.extend([-1.0; 6]);
+    }
+    v
+}
+
+/// Weight of the stance slack (in row-normalised units, metres) against the pose weights.
+const SLACK_WEIGHT: f64 = 1e8;
+
+fn diag_csc(h: &[f64; 6]) -> CscMatrix<f64> {
+    CscMatrix::new(6, 6, (0..=6).collect(), (0..6).collect(), h.to_vec())
+}
+
+impl FootQp {
+    fn new(foot: usize, npts: usize, h: &[f64; 6], slack_weight: f64) -> Result<Self> {
+        let err = |e: &dyn std::fmt::Display| OptError::QpSetup { foot, reason: e.to_string() };
+        let settings = || {
+            DefaultSettingsBuilder::<f64>::default()
+                .verbose(false)
+                .presolve_enable(false)
+                .input_sparse_dropzeros(false)
+                .equilibrate_enable(false)
+                .max_iter(100)
+                .tol_gap_abs(1e-11)
+                .tol_gap_rel(1e-11)
+                .tol_feas(1e-11)
+                .tol_ktratio(1e-9)
+                .build()
+                .map_err(|e| err(&e))
+        };
+        // Stance, exact: J δ = r (zero cone) and the deviation box (nonnegative cone).
+        let cones: [SupportedConeT<f64>; 2] = [ZeroConeT(6), NonnegativeConeT(12)];
+        let a = stance_csc(&(Matrix6::identity() * 2.0), false);
+        let exact =
+            DefaultSolver::new(&diag_csc(h), &[0.0; 6], &a, &[1.0; 18], &cones, settings()?).map_err(|e| err(&e))?;
+        // Stance, fallback: variables [δ; σ], J δ − σ = r, σ weighted by `slack_weight`: always
+        // feasible; σ → 0 where the wrench can be matched.
+        let mut diag = h.to_vec();
+        diag.extend([slack_weight; 6]);
+        let p = CscMatrix::new(12, 12, (0..=12).collect(), (0..12).collect(), diag);
+        let a = stance_csc(&(Matrix6::identity() * 2.0), true);
+        let stance = DefaultSolver::new(&p, &[0.0; 12], &a, &[1.0; 18], &cones, settings()?).map_err(|e| err(&e))?;
+        // Swing: −Dh δ + s = h − clearance, s ≥ 0.
+        let p = diag_csc(h);
+        let a = dense_csc(npts, 6);
+        let cones: [SupportedConeT<f64>; 1] = [NonnegativeConeT(npts)];
+        let swing =
+            DefaultSolver::new(&p, &[0.0; 6], &a, &vec![1.0; npts], &cones, settings()?).map_err(|e| err(&e))?;
+        Ok(FootQp { exact, stance, swing, npts })
+    }
+}
+
+/// The optimal-foot-trajectory solver: the contact model (with the settings' law and belt),
+/// the rigid feet, and one pair of Clarabel problems per foot, all built once by
+/// [`FootTrajectorySolver::new`].
+pub struct FootTrajectorySolver {
+    settings: Settings,
+    contact: ContactModel,
+    feet: Vec<RigidFoot>,
+    qps: Vec<FootQp>,
+    evals: Vec<FootEvaluation>,
+}
+
+/// `[p − p_ref; log(R R_refᵀ)]`: the world-aligned difference of two poses.
+pub fn pose_difference(x: &Se3, reference: &Se3) -> Vector6<f64> {
+    let dp = x.trans - reference.trans;
+    let dr = log3(&(x.rot * reference.rot.transpose()));
+    Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
+}
+
+/// `(exp([δθ]×) R, p + δp)`.
+pub fn pose_step(x: &Se3, d: &Vector6<f64>) -> Se3 {
+    let dr = Vector3::new(d[3], d[4], d[5]);
+    Se3 { rot: exp3(&dr) * x.rot, trans: x.trans + Vector3::new(d[0], d[1], d[2]) }
+}
+
+/// The finite-difference twist the solver uses: `[p − p_prev; log(R R_prevᵀ)]/dt` (world axes at
+/// the foot origin). At the first sample, where there is no previous solution, the measured
+/// forward difference `twist_between(X_exp,1, X_exp,0, dt)` is used, held fixed during the SQP.
+pub fn twist_between(x: &Se3, prev: &Se3, dt: f64) -> Motion {
+    let d = pose_difference(x, prev) / dt;
+    Motion::new(Vector3::new(d[0], d[1], d[2]), Vector3::new(d[3], d[4], d[5]))
+}
+
+impl FootTrajectorySolver {
+    /// `contact` gives the ground, the feet and the COP threshold; its law and belt velocity are
+    /// replaced by the settings'. `feet[f]` is the rigid form of the contact model's foot `f`.
+    pub fn new(settings: Settings, contact: &ContactModel, feet: Vec<RigidFoot>) -> Result<Self> {
+        let mut contact = contact.clone();
+        contact.set_law(settings.law.clone());
+        let ground = (*contact.ground()).with_belt_velocity(settings.belt_velocity)?;
+        contact.set_ground(ground);
+        if feet.len() != contact.feet().len() {
+            return Err(OptError::BadFoot {
+                index: feet.len(),
+                reason: format!("{} rigid feet for {} feet of the contact model", feet.len(), contact.feet().len()),
+            });
+        }
+        let (wp, wr) = (settings.position_weight, settings.rotation_weight);
+        let h = [wp, wp, wp, wr, wr, wr];
+        let mut qps = Vec::new();
+        let mut evals = Vec::new();
+        for (k, f) in feet.iter().enumerate() {
+            if f.foot().0 != k {
+                return Err(OptError::BadFoot {
+                    index: k,
+                    reason: format!("is foot {} of the contact model", f.foot().0),
+                });
+            }
+            let slack = if settings.wrench_penalty.is_some() { 1.0 } else { SLACK_WEIGHT };
+            qps.push(FootQp::new(k, f.points().len(), &h, slack)?);
+            evals.push(FootEvaluation::new(f));
+        }
+        Ok(FootTrajectorySolver { settings, contact, feet, qps, evals })
+    }
+
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// The contact model the solver evaluates (the settings' law and belt).
+    pub fn contact(&self) -> &ContactModel {
+        &self.contact
+    }
+
+    fn check(&self, m: &Measurement) -> Result<()> {
+        let n = m.time.len();
+        if n < 2 {
+            return Err(OptError::BadMeasurement(format!("{n} sample(s), at least 2 needed")));
+        }
+        if m.time.windows(2).any(|w| w[1] <= w[0] || w[1].is_nan() || !w[0].is_finite() || !w[1].is_finite()) {
+            return Err(OptError::BadMeasurement("time must be finite and increase strictly".into()));
+        }
+        if m.feet.len() != self.feet.len() {
+            return Err(OptError::BadMeasurement(format!(
+                "{} measured feet for {} feet",
+                m.feet.len(),
+                self.feet.len()
+            )));
+        }
+        for (f, mf) in m.feet.iter().enumerate() {
+            if mf.poses.len() != n || mf.wrenches.len() != n {
+                return Err(OptError::BadMeasurement(format!(
+                    "foot {f}: {} poses and {} wrenches for {n} samples",
+                    mf.poses.len(),
+                    mf.wrenches.len()
+                )));
+            }
+            let finite = mf.poses.iter().all(|x| x.rot.iter().chain(x.trans.iter()).all(|v| v.is_finite()))
+                && mf.wrenches.iter().all(|w| w.lin.iter().chain(w.ang.iter()).all(|v| v.is_finite()));
+            if !finite {
+                return Err(OptError::BadMeasurement(format!("foot {f}: non-finite pose or wrench")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves every sample of `m` in sequence, both feet, with warm starts and the contact state
+    /// carried forward (reset at the first sample's measured poses).
+    pub fn solve(&mut self, m: &Measurement) -> Result<Solution> {
+        self.check(m)?;
+        let start = Instant::now();
+        let n = m.time.len();
+        let mut state = ContactState { points: vec![PointState::default(); self.contact.npoints()] };
+        let mut feet_out = Vec::with_capacity(self.feet.len());
+        for f in 0..self.feet.len() {
+            let mf = &m.feet[f];
+            self.feet[f].reset_state(&self.contact, &mf.poses[0], &mut state)?;
+            let first_twist = twist_between(&mf.poses[1], &mf.poses[0], m.time[1] - m.time[0]);
+            let mut prev = mf.poses[0];
+            let mut out = Vec::with_capacity(n);
+            for k in 0..n {
+                let dt = if k == 0 { m.time[1] - m.time[0] } else { m.time[k] - m.time[k - 1] };
+                let guess = if k == 0 {
+                    mf.poses[0]
+                } else {
+                    let d = pose_difference(&mf.poses[k], &mf.poses[k - 1]);
+                    let mut g = pose_step(&prev, &d);
+                    // In stance, the foot's material point under the measured COP starts out
+                    // riding with the belt (tangentially): a foot coming down from swing at
+                    // another speed would saturate every point's friction, where the wrench
+                    // has no derivative along the slip.
+                    let ground = self.contact.ground();
+                    let grf =
+                        GroundReaction::from_wrench(ground, &mf.wrenches[k], self.contact.cop_threshold(), &g.trans);
+                    if grf.normal_force > self.settings.stance_threshold {
+                        let b = prev.inverse().transform_point(&grf.cop);
+                        let target = grf.cop + self.settings.belt_velocity * dt;
+                        let moved = g.transform_point(&b);
+                        g.trans += ground.tangential(&(target - moved));
+                    }
+                    g
+                };
+                let before = if k == 0 { Before::Twist(first_twist) } else { Before::Pose(prev) };
+                let sample = self.solve_sample(f, &guess, &before, dt, &mf.poses[k], &mf.wrenches[k], &state)?;
+                if k + 1 < n {
+                    let eval = &self.evals[f];
+                    self.feet[f].advance_state(&self.contact, &mut state, eval, m.time[k + 1] - m.time[k])?;
+                }
+                prev = sample.pose;
+                out.push(sample);
+            }
+            feet_out.push(out);
+        }
+        Ok(Solution { time: m.time.clone(), feet: feet_out, wall_time: start.elapsed().as_secs_f64() })
+    }
+
+    /// One sample of one foot; leaves the evaluation at the solution in `self.evals[f]`.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_sample(
+        &mut self,
+        f: usize,
+        guess: &Se3,
+        before: &Before,
+        dt: f64,
+        measured: &Se3,
+        wrench: &Force,
+        state: &ContactState,
+    ) -> Result<FootSample> {
+        let s = &self.settings;
+        let ground = *self.contact.ground();
+        let n = *ground.normal();
+        let measured_grf = GroundReaction::from_wrench(&ground, wrench, self.contact.cop_threshold(), &measured.trans);
+        let stance = measured_grf.normal_force > s.stance_threshold;
+        let about = if stance { measured_grf.cop } else { ground.project(&measured.trans) };
+        let target = wrench.at_point(&about).to_vector();
+        let (wp, wr) = (s.position_weight, s.rotation_weight);
+        let h = Vector6::new(wp, wp, wp, wr, wr, wr);
+        let mut x = *guess;
+        let mut status = SampleStatus::IterationLimit;
+        let mut iterations = 0;
+        let foot = &self.feet[f];
+        let eval = &mut self.evals[f];
+        let qp = &mut self.qps[f];
+        let mut a_swing = vec![0.0; qp.npts * 6];
+        let mut b_swing = vec![0.0; qp.npts];
+        let contact = &self.contact;
+        let evaluate = |x: &Se3, eval: &mut FootEvaluation| -> Result<Vector6<f64>> {
+            foot.evaluate(contact, x, &before.twist(x, dt), state, WrenchPoint::World(about), eval)?;
+            Ok(target - eval.wrench.to_vector())
+        };
+        // The merit: the residual with the rows scaled as in the QP (so the Gauss–Newton step of
+        // the QP is a descent direction for it).
+        let mut row_scale = Vector6::from_element(1.0);
+        let penalty = s.wrench_penalty;
+        let merit = |r: &Vector6<f64>, scale: &Vector6<f64>, x: &Se3| match penalty {
+            None => r.component_mul(scale).norm(),
+            Some(_) => {
+                let e = pose_difference(x, measured);
+                0.5 * e.dot(&h.component_mul(&e)) + 0.5 * r.component_mul(scale).norm_squared()
+            }
+        };
+        let converged = |r: &Vector6<f64>| {
+            r.fixed_rows::<3>(0).amax() <= s.force_tolerance && r.fixed_rows::<3>(3).amax() <= s.moment_tolerance
+        };
+        let mut r = evaluate(&x, eval)?;
+        if stance {
+            // Far from the measured load (e.g. at heel strike, coming from swing): first move
+            // the foot along the normal until the normal force matches (bisection; the normal
+            // force decreases with height for every law).
+            let fz = |e: &FootEvaluation| n.dot(&e.wrench.lin);
+            let want = measured_grf.normal_force;
+            let now = fz(eval);
+            if !(now > 0.05 * want && now < 20.0 * want) {
+                let (mut lo, mut hi) = (-0.05, 0.05);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    let xt = Se3 { rot: x.rot, trans: x.trans + n * mid };
+                    evaluate(&xt, eval)?;
+                    if fz(eval) > want {
+                        lo = mid
+                    } else {
+                        hi = mid
+                    }
+                }
+                x.trans += n * (0.5 * (lo + hi));
+                r = evaluate(&x, eval)?;
+            }
+        }
+        for it in 0..=s.max_iterations {
+            if stance && converged(&r) {
+                status = SampleStatus::Converged;
+                break;
+            }
+            if it == s.max_iterations {
+                break;
+            }
+            iterations = it + 1;
+            let e = pose_difference(&x, measured);
+            let he = h.component_mul(&e);
+            let solver = if stance {
+                // J δ − σ = r, rows normalised (Clarabel's equilibration is off so that updates
+                // keep the set-up's scaling meaningful).
+                let j: Matrix6<f64> = match before {
+                    Before::Pose(_) => eval.d_pose + eval.d_twist / dt,
+                    Before::Twist(_) => eval.d_pose,
+                };
+                let mut a = Matrix6::zeros();
+                let mut b = [0.0; 18];
+                let bound = [s.max_position_deviation, s.max_rotation_deviation];
+                for i in 0..6 {
+                    b[6 + i] = (bound[i / 3] - e[i]).max(0.0);
+                    b[12 + i] = (bound[i / 3] + e[i]).max(0.0);
+                }
+                for i in 0..6 {
+                    let norm = match penalty {
+                        Some((fs, ms)) => {
+                            if i < 3 {
+                                fs
+                            } else {
+                                ms
+                            }
+                        }
+                        None => j.row(i).norm().max(1e-300),
+                    };
+                    row_scale[i] = 1.0 / norm;
+                    a.set_row(i, &(j.row(i) / norm));
+                    b[i] = r[i] / norm;
+                }
+                let upd = |e: clarabel::solver::DataUpdateError| OptError::QpSetup { foot: f, reason: e.to_string() };
+                let exact = &mut qp.exact;
+                exact.update_q(&he.as_slice().to_vec()).map_err(upd)?;
+                exact.update_A(&stance_values(&a, false)).map_err(upd)?;
+                exact.update_b(&b.to_vec()).map_err(upd)?;
+                let use_exact = penalty.is_none();
+                if use_exact {
+                    exact.solve();
+                }
+                if use_exact && matches!(exact.solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+                    exact
+                } else {
+                    let mut q = he.as_slice().to_vec();
+                    q.extend([0.0; 6]);
+                    let solver = &mut qp.stance;
+                    solver.update_q(&q).map_err(upd)?;
+                    solver.update_A(&stance_values(&a, true)).map_err(upd)?;
+                    solver.update_b(&b.to_vec()).map_err(upd)?;
+                    solver.solve();
+                    solver
+                }
+            } else {
+                // Every point at least `swing_clearance` above the plane, heights linearised.
+                for (i, b) in foot.points().iter().enumerate() {
+                    let sv = x.rot * b;
+                    let c = x.trans + sv;
+                    let dh_ang = -(n.transpose() * skew(&sv));
+                    for j in 0..3 {
+                        a_swing[j * qp.npts + i] = -n[j];
+                        a_swing[(j + 3) * qp.npts + i] = -dh_ang[j];
+                    }
+                    b_swing[i] = ground.height(&c) - s.swing_clearance;
+                }
+                let solver = &mut qp.swing;
+                solver
+                    .update_q(&he.as_slice().to_vec())
+                    .and_then(|_| solver.update_A(&a_swing))
+                    .and_then(|_| solver.update_b(&b_swing))
+                    .map_err(|e| OptError::QpSetup { foot: f, reason: e.to_string() })?;
+                solver.solve();
+                solver
+            };
+            match solver.solution.status {
+                SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+                SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
+                    status = SampleStatus::Infeasible;
+                    break;
+                }
+                _ => {
+                    status = SampleStatus::SolverFailure;
+                    break;
+                }
+            }
+            let mut d = Vector6::from_column_slice(&solver.solution.x[..6]);
+            let len = (d.fixed_rows::<3>(0).norm_squared()
+                + ROT_LENGTH * ROT_LENGTH * d.fixed_rows::<3>(3).norm_squared())
+            .sqrt();
+            if len > s.trust_radius {
+                d *= s.trust_radius / len;
+            }
+            if stance {
+                // Backtracking on the residual merit (the wrench law can be exponential).
+                let m0 = merit(&r, &row_scale, &x);
+                let mut alpha = 1.0;
+                let mut accepted = false;
+                for _ in 0..30 {
+                    let xt = pose_step(&x, &(d * alpha));
+                    let rt = evaluate(&xt, eval)?;
+                    if merit(&rt, &row_scale, &xt) < (1.0 - 1e-4 * alpha) * m0 {
+                        x = xt;
+                        r = rt;
+                        accepted = true;
+                        break;
+                    }
+                    alpha *= 0.5;
+                }
+                if !accepted {
+                    // No decrease along the step: a local minimum of the residual (or a kink of
+                    // the law, e.g. the friction cap): the wrench cannot be matched here.
+                    r = evaluate(&x, eval)?;
+                    status = if converged(&r) { SampleStatus::Converged } else { SampleStatus::Stalled };
+                    break;
+                }
+                if len * alpha <= s.step_tolerance {
+                    status = if converged(&r) { SampleStatus::Converged } else { SampleStatus::Stalled };
+                    break;
+                }
+            } else {
+                x = pose_step(&x, &d);
+                r = evaluate(&x, eval)?;
+                if len <= s.step_tolerance.max(1e-8) {
+                    status = SampleStatus::Converged;
+                    break;
+                }
+            }
+        }
+        let twist = before.twist(&x, dt);
+        let w = eval.wrench.to_vector();
+        let r = w - if stance { target } else { Vector6::zeros() };
+        let e = pose_difference(&x, measured);
+        Ok(FootSample {
+            pose: x,
+            twist,
+            measured: *measured,
+            stance,
+            status,
+            iterations,
+            position_deviation: e.fixed_rows::<3>(0).norm(),
+            rotation_deviation: e.fixed_rows::<3>(3).norm(),
+            force_residual: Vector3::new(r[0], r[1], r[2]),
+            moment_residual: Vector3::new(r[3], r[4], r[5]),
+            grf: eval.grf,
+            measured_grf,
+            points: eval.points.clone(),
+        })
+    }
+}
