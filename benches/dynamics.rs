@@ -87,6 +87,20 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model, feet: [&str; 2]) {
         projected.update(model, &data).unwrap();
         projected.project_null_space(black_box(&tau_j), &mut n_tau).unwrap();
     }));
+    let mut ctl = osc::control::OscController::new(model, &frames, osc::control::ControllerSettings::default()).unwrap();
+    let targets: Vec<osc::control::FootTarget> = frames
+        .iter()
+        .map(|&f| osc::control::FootTarget {
+            pose: frame_placement(model, &mut data, &q, f).unwrap(),
+            velocity: osc::core::spatial::Motion::zero(),
+            acceleration: osc::core::spatial::Motion::zero(),
+        })
+        .collect();
+    let expected = vec![osc::core::spatial::Force::new([0.0, 0.0, 300.0].into(), [0.0; 3].into()); 2];
+    let (q_ref, v_ref) = (q.clone(), vec![0.0; model.nv()]);
+    g.bench_function("controller_step", |b| b.iter(|| {
+        ctl.compute(model, &mut data, black_box(&q), black_box(&v), &targets, &expected, (&q_ref, &v_ref, &v_ref)).unwrap();
+    }));
     g.bench_function("compute_all_terms", |b| b.iter(|| {
         compute_all_terms(model, &mut data, black_box(&q), black_box(&v)).unwrap();
     }));

@@ -8,6 +8,7 @@ pub use osc_core as core;
 pub use osc_io as io;
 pub use osc_contact as contact;
 pub use osc_opt as opt;
+pub use osc_control as control;
 
 pub mod prelude {
     pub use osc_core::spatial::{Force, Inertia, Motion, Se3};
