@@ -203,3 +203,24 @@ pub fn table_error(py: Python<'_>, e: TableError) -> PyErr {
     };
     error(py, kind, e.to_string())
 }
+
+/// Runs `f` without the GIL; maps its error with `to_py`, and (defensively) a panic to an
+/// `OscError` naming it, so nothing unwinds into the interpreter.
+pub fn detach_and_map<T: Send, E: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> Result<T, E> + Send,
+    to_py: impl FnOnce(Python<'_>, E) -> PyErr,
+) -> PyResult<T> {
+    match py.detach(|| std::panic::catch_unwind(std::panic::AssertUnwindSafe(f))) {
+        Ok(Ok(t)) => Ok(t),
+        Ok(Err(e)) => Err(to_py(py, e)),
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            Err(error(py, Kind::Osc, format!("internal error in osc (please report it): {what}")))
+        }
+    }
+}

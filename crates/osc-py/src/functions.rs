@@ -4,7 +4,7 @@
 //! rows of M, the Jacobian columns) follow the model's v order (`model.idx_v`).
 
 use crate::arrays::{matrix_out, read_vector, vector_out};
-use crate::errors::{core_error, error, input_error, Kind};
+use crate::errors::{core_error, detach_and_map, input_error};
 use crate::model::{PyData, PyModel};
 use nalgebra::DMatrix;
 use numpy::{PyArray1, PyArray2};
@@ -12,22 +12,10 @@ use osc_core::spatial::Force;
 use osc_core::{FrameId, ReferenceFrame};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// Runs `f` without the GIL; maps its error, and (defensively) a panic, to the Python hierarchy.
 fn compute<T: Send>(py: Python<'_>, f: impl FnOnce() -> osc_core::Result<T> + Send) -> PyResult<T> {
-    match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
-        Ok(Ok(t)) => Ok(t),
-        Ok(Err(e)) => Err(core_error(py, e)),
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            Err(error(py, Kind::Osc, format!("internal error in osc (please report it): {what}")))
-        }
-    }
+    detach_and_map(py, f, core_error)
 }
 
 fn frame_id(py: Python<'_>, model: &PyModel, frame: &str) -> PyResult<FrameId> {

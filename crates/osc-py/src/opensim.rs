@@ -4,7 +4,7 @@
 //! File reading, writing and the computation run with the GIL released.
 
 use crate::arrays::{column_major_out, read_matrix, read_vector, shape, vector_out};
-use crate::errors::{error, input_error, io_error, py_repr, repr_of, table_error, type_name, Kind};
+use crate::errors::{detach_and_map, input_error, io_error, py_repr, repr_of, table_error, type_name};
 use crate::model::PyModel;
 use numpy::{PyArray1, PyArray2};
 use osc_io::external_loads::{load_data, ExternalForce};
@@ -15,24 +15,12 @@ use osc_io::IoError;
 use pyo3::exceptions::PyImportError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyString};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::sync::Arc;
 
 /// Runs `f` without the GIL; maps its error, and (defensively) a panic, to the Python hierarchy.
 fn detached<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, IoError> + Send) -> PyResult<T> {
-    match py.detach(|| catch_unwind(AssertUnwindSafe(f))) {
-        Ok(Ok(t)) => Ok(t),
-        Ok(Err(e)) => Err(io_error(py, e)),
-        Err(panic) => {
-            let what = panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".into());
-            Err(error(py, Kind::Osc, format!("internal error in osc (please report it): {what}")))
-        }
-    }
+    detach_and_map(py, f, io_error)
 }
 
 /// `obj` as a filesystem path (str or os.PathLike), if it is one.
