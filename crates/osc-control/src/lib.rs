@@ -10,12 +10,14 @@ pub mod dense_lu;
 pub mod error;
 pub mod initial_state;
 pub mod metrics;
+pub mod optimal_feet;
 pub mod reference;
 pub mod settings;
 pub mod simulation;
 pub mod track;
 pub mod track_settings;
 pub mod tracking_result;
+pub mod walking_trial;
 pub mod write_result;
 
 pub use controller::{FootTarget, OscController};

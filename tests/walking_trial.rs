@@ -1,0 +1,120 @@
+//! The built-in walking trial (`data/walking_trial`): its truth is dynamically consistent with
+//! the contact model's forces, the stored files are what the generator makes, and the tracker
+//! runs on it and is compared with the truth.
+
+use osc::control::track;
+use osc::control::walking_trial::*;
+use osc::core::{crba, forward_kinematics, nonlinear_effects, Data};
+use osc::io::table::Table;
+
+/// `M q̈ + h − τ` equals the generalized force of the feet's ground wrenches, computed here
+/// independently (CRBA and the nonlinear effects against the inverse dynamics the generator ran
+/// with the contact bodies' wrenches): row d is `S_d · Σ w_f` over the feet below dof d. The MTP
+/// rows are left out (only the toe points' share acts there).
+#[test]
+fn the_truth_satisfies_the_equations_of_motion_with_the_contact_forces() {
+    let truth = truth_samples(&WalkingTrialSettings::default()).unwrap();
+    let model = &truth.model.model;
+    let mut data = Data::new(model);
+    let subtalar: Vec<usize> =
+        ["subtalar_angle_r", "subtalar_angle_l"].iter().map(|n| model.dof_index(n).unwrap()).collect();
+    let mut worst: f64 = 0.0;
+    let mut largest: f64 = 0.0;
+    for sample in truth.samples.iter().step_by(7) {
+        let m = crba(model, &mut data, &sample.q).unwrap().clone();
+        let h = nonlinear_effects(model, &mut data, &sample.q, &sample.v).unwrap().clone();
+        forward_kinematics(model, &mut data, &sample.q).unwrap();
+        for d in 0..model.nv() {
+            if model.dof_names()[d].starts_with("mtp") {
+                continue;
+            }
+            let lhs: f64 = (0..model.nv()).map(|j| m[(d, j)] * sample.a[j]).sum::<f64>() + h[d] - sample.tau[d];
+            let mut rhs = 0.0;
+            for (f, &k) in subtalar.iter().enumerate() {
+                if k == d || model.dof_ancestors(k).contains(&d) {
+                    rhs += data.o_s[d].dot(&sample.wrenches[f]);
+                }
+            }
+            worst = worst.max((lhs - rhs).abs());
+            largest = largest.max(rhs.abs());
+        }
+    }
+    println!("largest contact generalized force {largest:.1}, worst mismatch {worst:.2e}");
+    assert!(largest > 100.0, "the feet carry the body: {largest}");
+    assert!(worst < 1e-8 * largest, "equations of motion violated by {worst:.3e} (largest term {largest:.1})");
+}
+
+/// The feet carry the body through the stride: the vertical ground reaction averages the body
+/// weight (up to the truth's mean vertical residual) and never vanishes (walking has no flight).
+#[test]
+fn the_truth_ground_reactions_carry_the_body() {
+    let truth = truth_samples(&WalkingTrialSettings::default()).unwrap();
+    let model = &truth.model.model;
+    let weight = model.total_mass() * model.gravity().norm();
+    let ty = model.dof_index("pelvis_ty").unwrap();
+    let n = truth.samples.len() as f64;
+    let mean_grf: f64 = truth.samples.iter().map(|s| s.grf.iter().map(|g| g.force.y).sum::<f64>()).sum::<f64>() / n;
+    let mean_residual: f64 = truth.samples.iter().map(|s| s.tau[ty]).sum::<f64>() / n;
+    let least = truth.samples.iter().map(|s| s.grf.iter().map(|g| g.force.y).sum::<f64>()).fold(f64::INFINITY, f64::min);
+    println!("mean vertical GRF {mean_grf:.1} N, mean vertical residual {mean_residual:.1} N, weight {weight:.1} N, least {least:.1} N");
+    assert!((mean_grf + mean_residual - weight).abs() < 0.01 * weight);
+    assert!(mean_residual.abs() < 0.05 * weight, "the pelvis servo carries {mean_residual:.1} N on average");
+    assert!(least > 0.2 * weight, "a flight phase: {least:.1} N");
+}
+
+fn assert_tables_match(stored: &Table, made: &Table, what: &str) {
+    assert_eq!(stored.labels(), made.labels(), "{what}: columns");
+    assert_eq!(stored.nrows(), made.nrows(), "{what}: rows");
+    for (j, label) in stored.labels().iter().enumerate() {
+        let (a, b) = (stored.column_at(j).unwrap(), made.column_at(j).unwrap());
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            // The files store 1e-6; allow a rounding flip from last-bit differences of libm.
+            assert!((x - y).abs() <= 2.1e-6, "{what}: {label} row {i}: stored {x}, generated {y}");
+        }
+    }
+}
+
+#[test]
+fn the_stored_trial_is_what_the_generator_makes() {
+    let stored = demo_trial().unwrap();
+    let made = generate_walking_trial(&WalkingTrialSettings::default()).unwrap();
+    assert_tables_match(&stored.motion, &made.motion, "walk_ik.mot");
+    assert_tables_match(&stored.loads.data, &made.loads.data, "walk_grf.mot");
+    assert_tables_match(&stored.truth, &made.truth, "walk_truth.mot");
+    assert_tables_match(&stored.truth_grf, &made.truth_grf, "walk_truth_grf.mot");
+    assert_tables_match(&stored.truth_forces, &made.truth_forces, "walk_truth_forces.sto");
+    assert_eq!(stored.loads.loads, made.loads.loads);
+    assert_eq!(stored.time_range, made.time_range);
+    assert_eq!(stored.settings.biases, made.settings.biases);
+}
+
+#[test]
+fn the_measured_copies_carry_the_documented_offsets() {
+    let trial = demo_trial().unwrap();
+    for (name, offset) in &trial.settings.biases {
+        let (m, t) = (trial.motion.column(name).unwrap(), trial.truth.column(name).unwrap());
+        let mean = m.iter().zip(t).map(|(a, b)| a - b).sum::<f64>() / m.len() as f64;
+        // 0.3° white noise over 264 samples: the mean's standard error is 0.02°.
+        assert!((mean - offset).abs() < 0.1, "{name}: mean offset {mean:.3}°, documented {offset}°");
+    }
+}
+
+/// The demo's tracking run: it goes through, and its comparison with the truth is reported.
+/// How close it comes is recorded, not asserted: the tracker does not yet meet its thresholds
+/// (issue #6), and this trial is where that is measured without measurement error.
+#[test]
+fn the_demo_trial_tracks_through_and_is_compared_with_the_truth() {
+    let trial = demo_trial().unwrap();
+    let r = track(&trial.model, &trial.motion, &trial.loads, &trial.track_settings, Some(trial.time_range)).unwrap();
+    let c = compare_with_truth(&r, &trial).unwrap();
+    for (j, name) in c.coordinates.iter().enumerate() {
+        println!("{name:20} measured − truth {:7.2}   tracked − truth {:7.2}", c.measured_rms[j], c.tracked_rms[j]);
+    }
+    println!("feet: measured − truth {:?} mm, tracked − truth {:?} mm", c.foot_measured_rms_mm, c.foot_tracked_rms_mm);
+    assert_eq!(c.coordinates.len(), trial.model.model.nv());
+    assert_eq!(c.feet, ["calcn_r", "calcn_l"]);
+    assert!(c.measured_rms.iter().chain(&c.tracked_rms).chain(&c.foot_tracked_rms_mm).all(|x| x.is_finite()));
+    // The measured copies' offsets show against the truth (knee_angle_r: +3°).
+    let (measured, _) = c.coordinate("knee_angle_r").unwrap();
+    assert!((measured - 3.0).abs() < 1.5, "knee_angle_r measured − truth RMS {measured:.2}°");
+}
