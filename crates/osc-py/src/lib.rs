@@ -9,6 +9,7 @@
 //! `cargo test` needs no Python.
 
 mod arrays;
+mod demo_trial;
 mod errors;
 mod functions;
 mod model;
@@ -47,5 +48,7 @@ fn _osc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(opensim::inverse_dynamics, m)?)?;
     m.add_function(wrap_pyfunction!(track::track, m)?)?;
     m.add_class::<track::PyTrackingResult>()?;
+    m.add_function(wrap_pyfunction!(demo_trial::demo_trial, m)?)?;
+    m.add_class::<demo_trial::PyDemoTrial>()?;
     Ok(())
 }

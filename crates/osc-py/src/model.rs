@@ -82,7 +82,7 @@ pub struct PyModel {
 }
 
 impl PyModel {
-    fn from_osim_model(osim: OsimModel) -> Self {
+    pub(crate) fn from_osim_model(osim: OsimModel) -> Self {
         Self { inner: Arc::new(osim.model.clone()), osim: Some(Arc::new(osim)) }
     }
 

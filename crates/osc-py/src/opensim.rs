@@ -301,6 +301,13 @@ pub(crate) fn load_external(path: &std::path::Path) -> Result<PyExternalLoads, I
     Ok(PyExternalLoads { inner: Arc::new(AppliedLoads { loads, data }), path: path.display().to_string(), data_path })
 }
 
+impl PyExternalLoads {
+    /// Loads held in memory (the built-in trial's), with the paths they are known by.
+    pub(crate) fn in_memory(loads: AppliedLoads, path: String, data_path: String) -> Self {
+        PyExternalLoads { inner: Arc::new(loads), path, data_path }
+    }
+}
+
 #[pymethods]
 impl PyExternalLoads {
     /// The `name` attribute of `<ExternalLoads>`.

@@ -251,7 +251,8 @@ def run_demo(args: argparse.Namespace, progress: Progress) -> int:
     if not all(hasattr(trial, a) for a in ("model", "motion", "external_loads", "truth", "settings")):
         raise unavailable
     with progress.stage("tracking"):
-        result = track(trial.model, trial.motion, trial.external_loads, settings=trial.settings)
+        result = track(trial.model, trial.motion, trial.external_loads, settings=trial.settings,
+                       time_range=getattr(trial, "time_range", None))
     out = Path(args.out)
     belt = (trial.settings or {}).get("belt_velocity")
     from .report import write_report

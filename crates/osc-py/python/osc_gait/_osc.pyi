@@ -46,6 +46,8 @@ __all__ = [
     "inverse_dynamics",
     "TrackingResult",
     "track",
+    "DemoTrial",
+    "demo_trial",
 ]
 
 __version__: str
@@ -495,4 +497,45 @@ def track(
     ``law`` ("anderson", "gerritsen", "hunt_crossley"), ``sole_depth`` m, ``foot_kp`` s⁻²,
     ``substeps``. Raises ``InputError`` for inputs that do not fit, ``NumericalError`` when the
     simulation diverges (with the time and cause).
+    """
+
+@final
+class DemoTrial:
+    """The built-in walking trial (``data/walking_trial``): the built-in model on a 1.1 m/s
+    treadmill, measured copies with documented offsets and noise, and the truth."""
+
+    @property
+    def model(self) -> Model:
+        """The built-in model it was made with (``Model.human_lower_body(1.75, 75.0)``)."""
+    @property
+    def motion(self) -> Table:
+        """Measured coordinates (degrees): truth + offsets (``biases``) + 0.3° noise."""
+    @property
+    def external_loads(self) -> ExternalLoads:
+        """Measured ground reactions (noisy), applied to ``calcn_r`` and ``calcn_l``."""
+    @property
+    def truth(self) -> Table:
+        """True coordinates (degrees)."""
+    @property
+    def truth_grf(self) -> Table:
+        """True ground reactions (OpenSim GRF columns)."""
+    @property
+    def truth_forces(self) -> Table:
+        """True generalized forces; the ``pelvis_*`` ones are the truth's residuals."""
+    @property
+    def time_range(self) -> tuple[float, float]:
+        """The analysed stride [s]."""
+    @property
+    def biases(self) -> dict[str, float]:
+        """The offsets added to the measured coordinates, degrees by coordinate."""
+    @property
+    def settings(self) -> dict[str, Any]:
+        """``track`` settings that fit the trial: ``belt_velocity``, ``ground_height``, ``sole_depth``."""
+
+def demo_trial() -> DemoTrial:
+    """The built-in walking trial, compiled into the package (no files needed)::
+
+        trial = osc_gait.demo_trial()
+        result = osc_gait.track(trial.model, trial.motion, trial.external_loads,
+                                settings=trial.settings, time_range=trial.time_range)
     """
