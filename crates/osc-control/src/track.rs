@@ -172,7 +172,7 @@ pub fn track(
 
 /// `(a0, a1, s0)`: the analysed range and the simulation's start (settle time earlier, within
 /// the span both tables cover).
-fn analysed_range(motion: &Table, grf: &Table, range: Option<(f64, f64)>, settle: f64) -> Result<(f64, f64, f64), ControlError> {
+pub fn analysed_range(motion: &Table, grf: &Table, range: Option<(f64, f64)>, settle: f64) -> Result<(f64, f64, f64), ControlError> {
     let span = |t: &Table, what: &str| t.time_range().ok_or_else(|| bad(format!("the {what} table has no rows")));
     let (m0, m1) = span(motion, "motion")?;
     let (g0, g1) = span(grf, "ground reaction force")?;
@@ -217,7 +217,7 @@ fn coordinate_splines(
 /// The GRF columns of each contact foot, renamed `f{k}_ground_force_v*`, `f{k}_ground_force_p*`,
 /// `f{k}_ground_torque_*` (the names `opensim_measurement` reads), from the ExternalForce applied
 /// to the foot's body.
-fn foot_columns(loads: &AppliedLoads, contact: &osc_contact::ContactModel) -> Result<(Table, Vec<OpenSimFoot>), ControlError> {
+pub fn foot_columns(loads: &AppliedLoads, contact: &osc_contact::ContactModel) -> Result<(Table, Vec<OpenSimFoot>), ControlError> {
     let data = &loads.data;
     let mut labels = Vec::new();
     let mut cols = Vec::new();
@@ -254,7 +254,7 @@ fn foot_columns(loads: &AppliedLoads, contact: &osc_contact::ContactModel) -> Re
 }
 
 /// The median height (along `up`) of the measured COPs while their force exceeds `threshold`.
-fn estimate_ground_height(data: &Table, loads: &AppliedLoads, up: &Vector3<f64>, threshold: f64) -> Result<f64, ControlError> {
+pub fn estimate_ground_height(data: &Table, loads: &AppliedLoads, up: &Vector3<f64>, threshold: f64) -> Result<f64, ControlError> {
     let mut heights = Vec::new();
     for force in loads.loads.forces.iter().filter(|f| f.enabled) {
         let c = force.columns(data)?;
