@@ -6,10 +6,10 @@
 
 use crate::errors::input_error;
 use nalgebra::DMatrix;
-use numpy::ndarray::Array2;
+use numpy::ndarray::{Array, Array2, Dimension, ShapeBuilder};
 use numpy::{
-    IntoPyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2,
-    PyUntypedArray, PyUntypedArrayMethods,
+    Element, IntoPyArray, PyArray, PyArray1, PyArray2, PyArrayDescrMethods, PyArrayMethods, PyReadonlyArray1,
+    PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods,
 };
 use pyo3::prelude::*;
 
@@ -132,4 +132,14 @@ pub fn matrix_out<'py>(py: Python<'py>, m: &DMatrix<f64>) -> Bound<'py, PyArray2
 /// A fresh C-ordered (rows, columns) array from column-major data (`data[j * rows + i]`).
 pub fn column_major_out<'py>(py: Python<'py>, rows: usize, cols: usize, data: &[f64]) -> Bound<'py, PyArray2<f64>> {
     Array2::from_shape_fn((rows, cols), |(i, j)| data[j * rows + i]).into_pyarray(py)
+}
+
+/// A fresh C-ordered array of any dimension and element type, entry `f(index)` at each index.
+pub fn array_from_fn<'py, T, D, Sh>(py: Python<'py>, shape: Sh, f: impl FnMut(D::Pattern) -> T) -> Bound<'py, PyArray<T, D>>
+where
+    T: Element,
+    D: Dimension,
+    Sh: ShapeBuilder<Dim = D>,
+{
+    Array::from_shape_fn(shape, f).into_pyarray(py)
 }

@@ -1,12 +1,14 @@
 //! The one exception hierarchy of `osc_gait`, defined in Python (`osc_gait/_errors.py`, so that
 //! classes can also derive from `ValueError`, `KeyError` and `FileNotFoundError`) and raised from
-//! here with the Rust error's message. Every `osc_core::Error`, `osc_io::IoError` and
-//! `TableError` variant is mapped explicitly, so a new variant fails to compile until it is given
-//! a Python class.
+//! here with the Rust error's message. Every `osc_core::Error`, `osc_io::IoError`, `TableError`,
+//! `osc_contact::ContactError` and `osc_opt::OptError` variant is mapped explicitly, so a new
+//! variant fails to compile until it is given a Python class.
 
+use osc_contact::ContactError;
 use osc_core::Error as CoreError;
 use osc_io::table::TableError;
 use osc_io::IoError;
+use osc_opt::OptError;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -203,6 +205,51 @@ pub fn table_error(py: Python<'_>, e: TableError) -> PyErr {
         | TableError::InvalidHeaderText { .. } => Kind::Input,
     };
     error(py, kind, e.to_string())
+}
+
+/// The class of a contact-model error: a body, frame or foot the model does not have is an
+/// `UnknownNameError`; a core error keeps its class; everything else (law parameters, ground,
+/// points, states and outputs of another contact model, time steps) is an `InputError`.
+pub fn contact_kind(e: &ContactError) -> Kind {
+    match e {
+        ContactError::UnknownBody { .. } | ContactError::UnknownFoot(_) => Kind::UnknownName,
+        ContactError::Core(c) => core_kind(c),
+        ContactError::InvalidParameter { .. }
+        | ContactError::NonUnitNormal { .. }
+        | ContactError::NonFiniteGround { .. }
+        | ContactError::NoGravity(_)
+        | ContactError::BeltNotTangential { .. }
+        | ContactError::FootOutOfRange(_)
+        | ContactError::DuplicateFoot(_)
+        | ContactError::EmptyFoot(_)
+        | ContactError::NoFeet
+        | ContactError::NonFinitePoint { .. }
+        | ContactError::Layout { .. }
+        | ContactError::ModelMismatch { .. }
+        | ContactError::PointCountMismatch { .. }
+        | ContactError::NonFinite { .. }
+        | ContactError::InvalidTimeStep(_)
+        | ContactError::NonFinitePose(_) => Kind::Input,
+    }
+}
+
+pub fn contact_error(py: Python<'_>, e: ContactError) -> PyErr {
+    error(py, contact_kind(&e), e.to_string())
+}
+
+/// A foot-trajectory optimisation error: a setting out of range, measured data that do not fit
+/// and a filter that refuses them are `InputError`s; Clarabel refusing its set-up is a
+/// `NumericalError`; contact errors as `contact_error`. (Per-sample solver outcomes are
+/// statuses, not errors.)
+pub fn opt_error(py: Python<'_>, e: OptError) -> PyErr {
+    match e {
+        OptError::Contact(c) => contact_error(py, c),
+        OptError::QpSetup { .. } => error(py, Kind::Numerical, e.to_string()),
+        OptError::InvalidSetting { .. }
+        | OptError::BadMeasurement(_)
+        | OptError::BadFoot { .. }
+        | OptError::Filter(_) => input_error(py, e.to_string()),
+    }
 }
 
 /// Runs `f` without the GIL; maps its error with `to_py`, and (defensively) a panic to an

@@ -363,11 +363,67 @@ pub(crate) enum Motion {
     File(PathBuf),
 }
 
+impl Motion {
+    /// `obj` as a motion: an `osc_gait.io.Table` or a path (`what` names the argument).
+    pub(crate) fn read(py: Python<'_>, what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Motion> {
+        if let Ok(t) = obj.cast::<PyTable>() {
+            Ok(Motion::Table(Arc::clone(&t.get().inner)))
+        } else if let Some(p) = as_path(obj) {
+            Ok(Motion::File(p))
+        } else {
+            Err(input_error(
+                py,
+                format!(
+                    "{what}: expected an osc_gait.io.Table or the path of a storage file (.mot/.sto), got {}",
+                    type_name(obj)
+                ),
+            ))
+        }
+    }
+
+    /// The table, read from its file if need be (call without the GIL).
+    pub(crate) fn load(self) -> Result<Arc<Table>, IoError> {
+        match self {
+            Motion::Table(t) => Ok(t),
+            Motion::File(p) => Ok(Arc::new(read_storage_file(&p)?)),
+        }
+    }
+}
+
 /// The loads: none, loaded ones, or an ExternalLoads file to read.
 pub(crate) enum Loads {
     None,
     Loaded(Arc<AppliedLoads>),
     File(PathBuf),
+}
+
+impl Loads {
+    /// `obj` as loads: None, an `osc_gait.io.ExternalLoads` or the path of its .xml file.
+    pub(crate) fn read(py: Python<'_>, obj: Option<&Bound<'_, PyAny>>) -> PyResult<Loads> {
+        let Some(l) = obj.filter(|l| !l.is_none()) else { return Ok(Loads::None) };
+        if let Ok(e) = l.cast::<PyExternalLoads>() {
+            Ok(Loads::Loaded(Arc::clone(&e.get().inner)))
+        } else if let Some(p) = as_path(l) {
+            Ok(Loads::File(p))
+        } else {
+            Err(input_error(
+                py,
+                format!(
+                    "external_loads: expected None, an osc_gait.io.ExternalLoads or the path of an ExternalLoads .xml file, got {}",
+                    type_name(l)
+                ),
+            ))
+        }
+    }
+
+    /// The loads with their data, read from the files if need be (call without the GIL).
+    pub(crate) fn load(self) -> Result<Option<Arc<AppliedLoads>>, IoError> {
+        match self {
+            Loads::None => Ok(None),
+            Loads::Loaded(l) => Ok(Some(l)),
+            Loads::File(p) => Ok(Some(Arc::clone(&load_external(&p)?.inner))),
+        }
+    }
 }
 
 pub(crate) fn read_time_range(py: Python<'_>, time_range: Option<&Bound<'_, PyAny>>) -> PyResult<Option<(f64, f64)>> {
@@ -425,37 +481,8 @@ pub fn inverse_dynamics(
             ),
         ));
     };
-    let motion = if let Ok(t) = motion.cast::<PyTable>() {
-        Motion::Table(Arc::clone(&t.get().inner))
-    } else if let Some(p) = as_path(motion) {
-        Motion::File(p)
-    } else {
-        return Err(input_error(
-            py,
-            format!(
-                "motion: expected an osc_gait.io.Table or the path of a storage file (.mot/.sto), got {}",
-                type_name(motion)
-            ),
-        ));
-    };
-    let loads = match external_loads.filter(|l| !l.is_none()) {
-        None => Loads::None,
-        Some(l) => {
-            if let Ok(e) = l.cast::<PyExternalLoads>() {
-                Loads::Loaded(Arc::clone(&e.get().inner))
-            } else if let Some(p) = as_path(l) {
-                Loads::File(p)
-            } else {
-                return Err(input_error(
-                    py,
-                    format!(
-                        "external_loads: expected None, an osc_gait.io.ExternalLoads or the path of an ExternalLoads .xml file, got {}",
-                        type_name(l)
-                    ),
-                ));
-            }
-        }
-    };
+    let motion = Motion::read(py, "motion", motion)?;
+    let loads = Loads::read(py, external_loads)?;
     let lowpass_hz = match lowpass_hz {
         None => None,
         Some(f) if f < 0.0 => None,
@@ -469,10 +496,7 @@ pub fn inverse_dynamics(
     };
     let settings = InverseDynamicsSettings { lowpass_hz, time_range: read_time_range(py, time_range)? };
     detached(py, move || {
-        let motion = match motion {
-            Motion::Table(t) => t,
-            Motion::File(p) => Arc::new(read_storage_file(&p)?),
-        };
+        let motion = motion.load()?;
         // OpenSim would report the nearest sample of a range outside the motion; refuse it.
         if let (Some((t0, t1)), Some((first, last))) = (settings.time_range, motion.time_range()) {
             if t1 < first || t0 > last {
@@ -482,11 +506,7 @@ pub fn inverse_dynamics(
                 });
             }
         }
-        let loads = match loads {
-            Loads::None => None,
-            Loads::Loaded(l) => Some(l),
-            Loads::File(p) => Some(Arc::clone(&load_external(&p)?.inner)),
-        };
+        let loads = loads.load()?;
         run_inverse_dynamics(&osim, &motion, loads.as_deref(), &settings)
     })
     .map(PyTable::wrap)
