@@ -4,11 +4,13 @@
 //! `python/osc_gait/`). A thin layer: numpy arrays in and out, one Rust call per function with
 //! the GIL released, every Rust error raised as a class of the `osc_gait.OscError` hierarchy.
 //! The OpenSim workflow (storage tables, ExternalLoads, inverse dynamics) is in `opensim`, and
-//! reaches Python as `osc_gait.io` and `osc_gait.inverse_dynamics`.
+//! reaches Python as `osc_gait.io` and `osc_gait.inverse_dynamics`; the contact model is in
+//! `contact` (`osc_gait.ContactModel`).
 //! Built by maturin (`pip install ./crates/osc-py`); not a default workspace member, so plain
 //! `cargo test` needs no Python.
 
 mod arrays;
+mod contact;
 mod errors;
 mod functions;
 mod model;
@@ -47,5 +49,8 @@ fn _osc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(opensim::inverse_dynamics, m)?)?;
     m.add_function(wrap_pyfunction!(track::track, m)?)?;
     m.add_class::<track::PyTrackingResult>()?;
+    m.add_class::<contact::PyContactModel>()?;
+    m.add_class::<contact::PyContactState>()?;
+    m.add_class::<contact::PyContactEvaluation>()?;
     Ok(())
 }

@@ -98,7 +98,9 @@ def test_examples_type_check(tmp_path: Path) -> None:
         REPO / "examples" / "python" / "mass_matrix.py",
         crate / "README_example.py",
         crate / "README_opensim_example.py",
+        crate / "README_feet_example.py",
         Path(__file__).resolve().parent / "test_opensim.py",  # the OpenSim API as the tests use it
+        Path(__file__).resolve().parent / "test_contact.py",
     ]
     done = subprocess.run(
         [sys.executable, "-m", "mypy", "--strict", "--cache-dir", str(tmp_path / "cache"), *map(str, files)],

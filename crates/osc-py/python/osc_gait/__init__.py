@@ -26,6 +26,10 @@ inverse-dynamics tool::
     tau = osc.inverse_dynamics(model, "subject01_walk1_ik.mot", "subject01_walk1_grf.xml")
     tau.column("knee_angle_r_moment")
 
+Contact and optimal feet: ``ContactModel(model, law="anderson")`` puts the default 8-point sole
+layout on each foot and evaluates the ground's forces at ``(q, v)`` (``evaluate``; the Anderson
+set points are an explicit ``ContactState``, advanced only by ``advance_state``).
+
 Arrays in: anything numpy reads as a 1-D array of real numbers; float64 contiguous arrays are
 read without a copy. Arrays out: fresh float64 numpy arrays. The GIL is released during each
 computation. Errors: see ``osc_gait.OscError`` and its subclasses.
@@ -43,6 +47,9 @@ from ._errors import (
 )
 from . import io
 from ._osc import (
+    ContactEvaluation,
+    ContactModel,
+    ContactState,
     Coordinate,
     Data,
     ImportSummary,
@@ -90,6 +97,9 @@ __all__ = [
     "inverse_dynamics",
     "track",
     "TrackingResult",
+    "ContactModel",
+    "ContactState",
+    "ContactEvaluation",
     "io",
     "OscError",
     "InputError",

@@ -15,9 +15,13 @@ class                      also a                   raised for
                                                     model's coordinates, loads on a body the
                                                     model does not have, a bad ``lowpass_hz`` or
                                                     ``time_range``, or a motion the processing
-                                                    refuses (too short, not finite)
+                                                    refuses (too short, not finite); an unknown
+                                                    contact law, law parameter or setting key, a
+                                                    setting or law parameter out of range or of
+                                                    the wrong type, a ``ContactState`` or
+                                                    ``ContactEvaluation`` of another contact model
 ``UnknownNameError``       ``KeyError``             a frame, joint or table column name that does
-                                                    not exist
+                                                    not exist (a contact foot's body included)
 ``ModelFileError``         --                       a file (URDF, .osim, storage .mot/.sto,
                                                     ExternalLoads .xml) that cannot be read or
                                                     written, or is not valid and supported (the
@@ -26,7 +30,8 @@ class                      also a                   raised for
 ``ModelFileNotFoundError`` ``ModelFileError``,      a file to read that does not exist
                            ``FileNotFoundError``    (``filename`` and ``errno`` are set)
 ``NumericalError``         --                       a numerical failure: mass matrix not positive
-                                                    definite, singular task-space matrix
+                                                    definite, singular task-space matrix, a QP
+                                                    the solver refuses to set up
 =========================  =======================  =============================================
 
 The message (``str(e)``) is the Rust library's message.

@@ -46,6 +46,9 @@ __all__ = [
     "inverse_dynamics",
     "TrackingResult",
     "track",
+    "ContactModel",
+    "ContactState",
+    "ContactEvaluation",
 ]
 
 __version__: str
@@ -496,3 +499,172 @@ def track(
     ``substeps``. Raises ``InputError`` for inputs that do not fit, ``NumericalError`` when the
     simulation diverges (with the time and cause).
     """
+
+_LawName: TypeAlias = Literal["gerritsen", "anderson", "hunt_crossley"]
+"""The contact laws of osc-contact, each with its published defaults:
+
+- "gerritsen": ``stiffness`` k = 5e7 N/m³, ``damping`` b = 0.85 s/m, ``friction`` μ = 1,
+  ``transition_velocity`` v0 = 0.01 m/s;
+- "anderson" (Simbody's ExponentialSpringForce): ``shape`` (d0, d1, d2) = (0.0065905 m, 0.5336 N,
+  1150 m⁻¹), ``normal_viscosity`` 0.5 s/m, ``max_normal_force`` 1e5 N, ``shear_stiffness``
+  20000 N/m, ``shear_viscosity`` 2√(k_t·1 kg) N·s/m (reset by ``shear_stiffness``), ``friction``
+  (μ_s, μ_k) = (0.7, 0.5), ``sliding_time_constant`` 0.01 s, ``settle_velocity`` 0.01 m/s;
+- "hunt_crossley" (smooth spheres): ``radius`` 0.032 m, ``stiffness`` 1e6 N/m², ``dissipation``
+  2 s/m, ``friction`` (μ_s, μ_d, μ_v) = (0.8, 0.8, 0.5 s/m), ``transition_velocity`` 0.2 m/s,
+  ``smoothing`` (c_f, b_d, b_v) = (1e-5, 300 m⁻¹, 50 s/m).
+"""
+_LawParameters: TypeAlias = Mapping[str, float | Sequence[float]]
+"""Changes to a law's defaults, by the names above (a float, or a sequence for a group)."""
+_Foot: TypeAlias = Mapping[str, Any]
+"""A foot: ``{"heel": body, "toes": body}`` (the default 8-point sole layout, ``sole_depth`` below
+the heel body's origin; the foot frame is the heel body's) or ``{"frame": name, "points": (n, 3),
+"bodies": [name] * n}`` (explicit points [m] in the frames ``bodies``, default all in ``frame``)."""
+
+@final
+class ContactState:
+    """The explicit contact state: each point's shear-spring set point (on the ground plane) and
+    sliding fraction, used by the Anderson law (the other laws ignore it). Immutable; the next
+    state is ``ContactModel.advance_state``'s result.
+
+    ``ContactState(set_points (npoints, 3) [m], sliding (npoints,) in [0, 1] = 0)``.
+    """
+
+    def __new__(cls, set_points: ArrayLike, sliding: ArrayLike | None = None) -> ContactState: ...
+    @property
+    def set_points(self) -> _Array:
+        """Set points [m], shape (npoints, 3), world coordinates."""
+    @property
+    def sliding(self) -> _Array:
+        """Sliding fractions (0: sticking, μ_s; 1: sliding, μ_k), shape (npoints,)."""
+    def __len__(self) -> int:
+        """Number of contact points."""
+
+@final
+class ContactEvaluation:
+    """One ``ContactModel.evaluate``: world axes, SI units, fresh arrays on each access.
+    Per-point arrays follow the contact model's point order, per-foot arrays ``ContactModel.feet``."""
+
+    @property
+    def state(self) -> ContactState:
+        """The state evaluated with (pass it to ``advance_state``)."""
+    @property
+    def point_positions(self) -> _Array:
+        """Where each point's force acts [m], (npoints, 3) (spheres: midway between sphere and plane)."""
+    @property
+    def point_velocities(self) -> _Array:
+        """Velocity of the body's material point there [m/s], (npoints, 3)."""
+    @property
+    def point_forces(self) -> _Array:
+        """The ground's force on the body, F_n n + F_t [N], (npoints, 3)."""
+    @property
+    def normal_forces(self) -> _Array:
+        """F_n [N], (npoints,)."""
+    @property
+    def tangential_forces(self) -> _Array:
+        """F_t [N], in the ground plane, (npoints, 3)."""
+    @property
+    def heights(self) -> _Array:
+        """Height of each body point above the plane [m] (negative: penetration), (npoints,)."""
+    @property
+    def normal_velocities(self) -> _Array:
+        """Rate of the height [m/s], (npoints,)."""
+    @property
+    def slip(self) -> _Array:
+        """Tangential slip relative to the belt [m/s], (npoints, 3)."""
+    @property
+    def saturated(self) -> NDArray[np.bool_]:
+        """Anderson law: the friction cap binds, (npoints,)."""
+    @property
+    def foot_wrenches(self) -> _Array:
+        """Each foot's wrench [f; τ] about the world origin [N, N·m], (nfeet, 6)."""
+    @property
+    def foot_wrenches_at_frame(self) -> _Array:
+        """The same about each foot frame's origin, (nfeet, 6): ``rnea(..., external={frame: w})``'s form."""
+    @property
+    def foot_frame_origins(self) -> _Array:
+        """Each foot frame's origin [m], (nfeet, 3)."""
+    @property
+    def grf_force(self) -> _Array:
+        """Force-plate convention: the ground's force on each foot [N], (nfeet, 3)."""
+    @property
+    def cop(self) -> _Array:
+        """Centre of pressure on the ground plane [m], (nfeet, 3); unloaded: the points' centroid, projected."""
+    @property
+    def free_moment(self) -> _Array:
+        """Free moment about the COP, along the normal [N·m], (nfeet, 3); zero if unloaded."""
+    @property
+    def normal_force(self) -> _Array:
+        """n·F [N], (nfeet,)."""
+    @property
+    def loaded(self) -> NDArray[np.bool_]:
+        """n·F above ``cop_threshold``: COP and free moment are meaningful, (nfeet,)."""
+    @property
+    def tau(self) -> _Array:
+        """Generalized contact forces τ = Σ Jᵀ w [N·m or N], (nv,), v order."""
+
+@final
+class ContactModel:
+    """Foot–ground contact of one model: a law, the ground plane (normal −g/|g|, optionally a
+    moving belt) and contact points on the feet; immutable once built.
+
+    ``law`` by name with its published defaults (see ``_LawName``), changed by
+    ``law_parameters``. ``feet``: None for the two feet of an OpenSim gait model ("right" on
+    ``calcn_r``/``toes_r``, "left" on ``calcn_l``/``toes_l``, the default 8-point sole layout
+    ``sole_depth`` [m] below the calcaneus origin, sphere centres lifted by the radius), or a dict
+    {foot name: ``_Foot``}. ``ground_height`` [m] along −g, ``belt_velocity`` [m/s] (tangential),
+    ``cop_threshold`` [N]. Raises ``InputError`` for an unknown law or parameter, a value out of
+    range, a belt not tangential; ``UnknownNameError`` for a body the model does not have.
+    """
+
+    def __new__(
+        cls,
+        model: Model,
+        law: _LawName = "gerritsen",
+        law_parameters: _LawParameters | None = None,
+        feet: Mapping[str, _Foot] | None = None,
+        sole_depth: float = 0.0,
+        ground_height: float = 0.0,
+        belt_velocity: ArrayLike | None = None,
+        cop_threshold: float = 1.0,
+    ) -> ContactModel: ...
+    def new_state(self, q: ArrayLike) -> ContactState:
+        """Set points at the points' current positions on the ground (no stretch), not sliding."""
+    def evaluate(self, q: ArrayLike, v: ArrayLike, state: ContactState | None = None) -> ContactEvaluation:
+        """The ground's forces at (q, v) with ``state`` (default ``new_state(q)``); nothing is changed."""
+    def advance_state(self, state: ContactState, evaluation: ContactEvaluation, dt: float) -> ContactState:
+        """The state ``dt`` [s] later, from the evaluation at the step's start (a new object).
+        ``InputError`` for an evaluation of another contact model or a negative/NaN ``dt``."""
+    @property
+    def feet(self) -> list[str]:
+        """Foot names, the order of every per-foot array."""
+    @property
+    def foot_frames(self) -> list[str]:
+        """Each foot's reference frame."""
+    @property
+    def npoints(self) -> int: ...
+    @property
+    def point_feet(self) -> NDArray[np.int64]:
+        """The foot of each point, (npoints,)."""
+    @property
+    def point_frames(self) -> list[str]:
+        """The frame each point is given in."""
+    @property
+    def point_positions(self) -> _Array:
+        """Each point's position in its frame [m], (npoints, 3)."""
+    @property
+    def law(self) -> _LawName: ...
+    @property
+    def law_parameters(self) -> dict[str, float | tuple[float, ...]]:
+        """The law's parameters, the keys ``law_parameters`` takes."""
+    @property
+    def ground_point(self) -> _Array:
+        """A point of the ground plane [m], (3,)."""
+    @property
+    def ground_normal(self) -> _Array:
+        """The unit normal −g/|g|, (3,)."""
+    @property
+    def belt_velocity(self) -> _Array:
+        """[m/s], (3,)."""
+    @property
+    def cop_threshold(self) -> float:
+        """[N]."""
