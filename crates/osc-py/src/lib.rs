@@ -5,13 +5,14 @@
 //! the GIL released, every Rust error raised as a class of the `osc_gait.OscError` hierarchy.
 //! The OpenSim workflow (storage tables, ExternalLoads, inverse dynamics) is in `opensim`, and
 //! reaches Python as `osc_gait.io` and `osc_gait.inverse_dynamics`; the contact model is in
-//! `contact` (`osc_gait.ContactModel`).
+//! `contact` (`osc_gait.ContactModel`), the optimal foot trajectories in `foot_trajectories`.
 //! Built by maturin (`pip install ./crates/osc-py`); not a default workspace member, so plain
 //! `cargo test` needs no Python.
 
 mod arrays;
 mod contact;
 mod errors;
+mod foot_trajectories;
 mod functions;
 mod model;
 mod opensim;
@@ -52,5 +53,7 @@ fn _osc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<contact::PyContactModel>()?;
     m.add_class::<contact::PyContactState>()?;
     m.add_class::<contact::PyContactEvaluation>()?;
+    m.add_function(wrap_pyfunction!(foot_trajectories::optimal_foot_trajectories, m)?)?;
+    m.add_class::<foot_trajectories::PyFootTrajectories>()?;
     Ok(())
 }

@@ -101,6 +101,7 @@ def test_examples_type_check(tmp_path: Path) -> None:
         crate / "README_feet_example.py",
         Path(__file__).resolve().parent / "test_opensim.py",  # the OpenSim API as the tests use it
         Path(__file__).resolve().parent / "test_contact.py",
+        Path(__file__).resolve().parent / "test_foot_trajectories.py",
     ]
     done = subprocess.run(
         [sys.executable, "-m", "mypy", "--strict", "--cache-dir", str(tmp_path / "cache"), *map(str, files)],

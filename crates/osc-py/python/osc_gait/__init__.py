@@ -28,7 +28,13 @@ inverse-dynamics tool::
 
 Contact and optimal feet: ``ContactModel(model, law="anderson")`` puts the default 8-point sole
 layout on each foot and evaluates the ground's forces at ``(q, v)`` (``evaluate``; the Anderson
-set points are an explicit ``ContactState``, advanced only by ``advance_state``).
+set points are an explicit ``ContactState``, advanced only by ``advance_state``);
+``optimal_foot_trajectories(model, motion, external_loads)`` solves METHOD §5's foot poses that
+reproduce the measured ground reactions::
+
+    feet = osc.optimal_foot_trajectories(model, "subject01_walk1_ik.mot", "subject01_walk1_grf.xml",
+                                         settings={"belt_velocity": [-1.13, 0.0, 0.0]})
+    feet.position, feet.velocity, feet.status      # (2, n, 3), (2, n, 6), (2, n) str
 
 Arrays in: anything numpy reads as a 1-D array of real numbers; float64 contiguous arrays are
 read without a copy. Arrays out: fresh float64 numpy arrays. The GIL is released during each
@@ -52,6 +58,7 @@ from ._osc import (
     ContactState,
     Coordinate,
     Data,
+    FootTrajectories,
     ImportSummary,
     Model,
     TrackingResult,
@@ -69,6 +76,7 @@ from ._osc import (
     inverse_dynamics,
     kinetic_energy,
     nonlinear_effects,
+    optimal_foot_trajectories,
     potential_energy,
     rnea,
     track,
@@ -100,6 +108,8 @@ __all__ = [
     "ContactModel",
     "ContactState",
     "ContactEvaluation",
+    "optimal_foot_trajectories",
+    "FootTrajectories",
     "io",
     "OscError",
     "InputError",

@@ -49,6 +49,8 @@ __all__ = [
     "ContactModel",
     "ContactState",
     "ContactEvaluation",
+    "FootTrajectories",
+    "optimal_foot_trajectories",
 ]
 
 __version__: str
@@ -668,3 +670,146 @@ class ContactModel:
     @property
     def cop_threshold(self) -> float:
         """[N]."""
+
+_Status: TypeAlias = Literal["converged", "iteration_limit", "infeasible", "stalled", "solver_failure"]
+"""How one sample's SQP ended (``FootTrajectories.status``)."""
+
+@final
+class FootTrajectories:
+    """The result of ``optimal_foot_trajectories``: per foot (first axis, ``feet``) and sample
+    (second axis, ``time``), world axes, SI units; fresh arrays on each access."""
+
+    @property
+    def time(self) -> _Array:
+        """Sample times [s], (n,)."""
+    @property
+    def feet(self) -> list[str]:
+        """The foot bodies (``calcn_r``, ``calcn_l``)."""
+    @property
+    def law(self) -> _LawName: ...
+    @property
+    def ground_height(self) -> float:
+        """Ground height along −g [m] (given, or the median loaded COP height)."""
+    @property
+    def swing_clearance(self) -> float:
+        """[m]."""
+    @property
+    def sample_rate(self) -> float:
+        """[Hz]."""
+    @property
+    def wall_time(self) -> float:
+        """Wall time of the SQP [s]."""
+    @property
+    def position(self) -> _Array:
+        """X_opt: the solved foot-frame origins [m], (nfeet, n, 3)."""
+    @property
+    def rotation(self) -> _Array:
+        """X_opt's rotations world_R_foot, (nfeet, n, 3, 3)."""
+    @property
+    def measured_position(self) -> _Array:
+        """X_exp: the measured (filtered IK) foot origins [m], (nfeet, n, 3)."""
+    @property
+    def measured_rotation(self) -> _Array:
+        """X_exp's rotations, (nfeet, n, 3, 3)."""
+    @property
+    def smoothed_position(self) -> _Array:
+        """The smoothing spline of X_opt (what the tracker follows) [m], (nfeet, n, 3)."""
+    @property
+    def smoothed_rotation(self) -> _Array:
+        """Its rotations, (nfeet, n, 3, 3)."""
+    @property
+    def velocity(self) -> _Array:
+        """[ṗ; ω] of the smooth differentiation, at the foot origin [m/s, rad/s], (nfeet, n, 6)."""
+    @property
+    def acceleration(self) -> _Array:
+        """[p̈; ω̇] [m/s², rad/s²], (nfeet, n, 6)."""
+    @property
+    def deviation(self) -> _Array:
+        """[p_opt − p_exp; log(R_opt R_expᵀ)] [m, rad], (nfeet, n, 6)."""
+    @property
+    def position_deviation(self) -> _Array:
+        """|p_opt − p_exp| [m], (nfeet, n)."""
+    @property
+    def rotation_deviation(self) -> _Array:
+        """|log(R_opt R_expᵀ)| [rad], (nfeet, n)."""
+    @property
+    def status(self) -> NDArray[np.str_]:
+        """Each sample's ``_Status``, (nfeet, n)."""
+    @property
+    def stance(self) -> NDArray[np.bool_]:
+        """Measured normal force above ``stance_threshold``, (nfeet, n)."""
+    @property
+    def iterations(self) -> NDArray[np.int64]:
+        """SQP iterations, (nfeet, n)."""
+    @property
+    def force_residual(self) -> _Array:
+        """Contact-model minus measured force [N] (swing: the model's force), (nfeet, n, 3)."""
+    @property
+    def moment_residual(self) -> _Array:
+        """Contact-model minus measured moment about the measured COP [N·m], (nfeet, n, 3)."""
+    @property
+    def grf_force(self) -> _Array:
+        """The contact model's force at X_opt [N], (nfeet, n, 3)."""
+    @property
+    def grf_cop(self) -> _Array:
+        """The contact model's COP [m], (nfeet, n, 3)."""
+    @property
+    def grf_free_moment(self) -> _Array:
+        """The contact model's free moment [N·m], (nfeet, n, 3)."""
+    @property
+    def measured_grf_force(self) -> _Array:
+        """[N], (nfeet, n, 3)."""
+    @property
+    def measured_grf_cop(self) -> _Array:
+        """[m], (nfeet, n, 3)."""
+    @property
+    def measured_grf_free_moment(self) -> _Array:
+        """[N·m], (nfeet, n, 3)."""
+    @property
+    def point_heights(self) -> _Array:
+        """Contact points' heights above the plane at X_opt [m], (nfeet, n, npoints)."""
+    @property
+    def point_normal_forces(self) -> _Array:
+        """[N], (nfeet, n, npoints)."""
+    @property
+    def point_positions(self) -> _Array:
+        """[m], (nfeet, n, npoints, 3)."""
+    @property
+    def point_slip(self) -> _Array:
+        """Slip relative to the belt [m/s], (nfeet, n, npoints, 3)."""
+    def tables(self) -> dict[str, Table]:
+        """``foot_poses.sto``, ``foot_rates.sto``, ``grf_model.sto``, ``grf_measured.sto``,
+        ``foot_solver.sto`` (status codes 0 converged, 1 iteration limit, 2 infeasible,
+        3 stalled, 4 solver failure)."""
+    def write(self, folder: _Path) -> list[str]:
+        """Writes the tables into ``folder``; returns the paths."""
+
+def optimal_foot_trajectories(
+    model: Model,
+    motion: Table | _Path,
+    external_loads: ExternalLoads | _Path,
+    settings: dict[str, Any] | None = None,
+    time_range: tuple[float, float] | Sequence[float] | None = None,
+) -> FootTrajectories:
+    """METHOD §5 for a measured trial, as ``track`` computes it before simulating: measured feet
+    (forward kinematics of the low-passed coordinates), the per-sample SQP that makes the contact
+    model reproduce the measured GRF (stance) or keeps the sole clear (swing), and the smooth
+    differentiation of X_opt.
+
+    ``model`` from ``Model.from_osim`` (gait2392 feet ``calcn_*``/``toes_*``); ``motion`` IK
+    coordinates; ``external_loads`` one force per foot body, expressed in ground (as
+    ``inverse_dynamics`` takes it); ``time_range`` default the span both cover. ``settings``
+    (validated by osc-opt's builder; defaults in brackets): ``position_weight`` [1 m⁻²],
+    ``rotation_weight`` [0.01 rad⁻²], ``force_tolerance`` [1e-3 N], ``moment_tolerance``
+    [1e-4 N·m], ``step_tolerance`` [1e-9], ``max_iterations`` [30], ``trust_radius`` [0.01 m],
+    ``sample_rate`` [600 Hz], ``law`` ["anderson"], ``law_parameters``, ``belt_velocity``
+    [[0, 0, 0] m/s], ``stance_threshold`` [20 N], ``swing_clearance`` [where the law gives
+    0.05 N per point], ``max_position_deviation`` [0.05 m], ``max_rotation_deviation``
+    [0.35 rad], ``max_deviation_rate`` [[0.2 m/s, 2 rad/s] or None], ``wrench_penalty`` [None or
+    [N, N·m]], ``sole_depth`` [0.055 m], ``differentiation_cutoff`` [20 Hz or None],
+    ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
+    ``level_soles_at`` [None, or the times (right, left) of a foot-flat sample at which each
+    sole is levelled with the ground]. Raises ``InputError`` for an unknown key, a value of the
+    wrong type or out of range, inputs that do not fit (no force on a foot body, a time range
+    outside the data).
+    """
