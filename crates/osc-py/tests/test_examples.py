@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -12,6 +13,7 @@ from conftest import REPO, require_shared
 EXAMPLE = REPO / "examples" / "python" / "mass_matrix.py"
 README_EXAMPLE = Path(__file__).resolve().parents[1] / "README_example.py"
 README_OPENSIM_EXAMPLE = Path(__file__).resolve().parents[1] / "README_opensim_example.py"
+README_FEET_EXAMPLE = Path(__file__).resolve().parents[1] / "README_feet_example.py"
 
 
 def run(args: list[str], cwd: Path, env: dict[str, str] | None = None) -> str:
@@ -54,3 +56,13 @@ def test_readme_opensim_example(tmp_path: Path) -> None:
     out = run_readme_snippet(README_OPENSIM_EXAMPLE, shared, tmp_path)
     assert "nv=20 rows=91 columns=20" in out
     assert "peak right knee moment:" in out
+
+
+def test_readme_feet_example(tmp_path: Path) -> None:
+    shared = require_shared("data", "opensim-gait2392").parents[1]
+    lines = run_readme_snippet(README_FEET_EXAMPLE, shared, tmp_path).splitlines()
+    assert lines[0].startswith("feet ['right', 'left']: normal force ")
+    force, weight = (float(w) for w in re.findall(r"(\d+) N", lines[0]))
+    assert abs(force - weight) < 0.05 * weight  # 2.7 mm up: the law carries the body weight
+    assert lines[1] == "['calcn_r', 'calcn_l']: position (2, 741, 3), velocity (2, 741, 6)"
+    assert lines[2].startswith("converged: [")
