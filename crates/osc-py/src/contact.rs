@@ -648,6 +648,14 @@ impl PyContactEvaluation {
         array_from_fn(py, p.len(), |i| p[i].force.saturated)
     }
 
+    /// The contact wrench [f; τ] on each moving body about the world origin [N, N·m], shape
+    /// (njoints, 6), rows in `Model.joint_names` order: the form `rnea`'s external wrenches sum to.
+    #[getter]
+    fn body_wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let b = &self.out.body_wrenches;
+        wrenches(py, |i| b[i + 1], b.len().saturating_sub(1))
+    }
+
     /// Each foot's wrench [f; τ] about the world origin [N, N·m], shape (nfeet, 6).
     #[getter]
     fn foot_wrenches<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {

@@ -3,6 +3,7 @@
 //! Rust functions: `osc_control::track`'s load renaming and ground estimate, `osc_opt`'s contact
 //! model, measurement, solver and smooth differentiation), and the result with numpy arrays.
 
+use crate::arrays::{array_from_fn, read_vector};
 use crate::contact::{law_name, read_law};
 use crate::errors::{contact_error, detach_and_map, input_error, io_error, opt_error, type_name};
 use crate::model::PyModel;
@@ -23,8 +24,6 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
 use std::path::PathBuf;
 use std::sync::Arc;
-
-use crate::arrays::{array_from_fn, read_vector};
 
 /// The keys of the `settings` dict.
 const SETTING_KEYS: [&str; 21] = [
@@ -79,7 +78,7 @@ fn optional_number(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyRes
     }
 }
 
-/// `n` numbers (a list, tuple or array), or None when `nullable`.
+/// Exactly `n` numbers (a list, tuple or array).
 fn numbers(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>, n: usize) -> PyResult<Vec<f64>> {
     let what = format!("settings['{key}']");
     let v = read_vector(value, &what)?.as_slice().to_vec();
@@ -182,8 +181,8 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
     }
     let b =
         b.weights(weights.0, weights.1).tolerances(tolerances.0, tolerances.1).max_deviation(deviation.0, deviation.1);
-    // The optimisation settings are checked first, so that their errors name the setting as
-    // osc-opt does.
+    // The optimisation settings are checked on their own first, so that their errors are
+    // osc-opt's (naming the setting); the tracker's builder then checks its own and keeps them.
     b.clone().build().map_err(|e| opt_error(py, e))?;
     let track = t.optimisation(b).build().map_err(|e| control_error(py, e))?;
     Ok(PipelineSettings { track, level_at })
@@ -623,6 +622,13 @@ impl PyFootTrajectories {
     fn iterations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
         let s = self.samples();
         array_from_fn(py, self.dims(), |(f, k)| s[f][k].iterations as i64)
+    }
+    /// How many of those iterations called Clarabel (the others took the dense step), shape
+    /// (nfeet, n), int.
+    #[getter]
+    fn qp_solves<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        let s = self.samples();
+        array_from_fn(py, self.dims(), |(f, k)| s[f][k].qp_solves as i64)
     }
     /// Contact-model minus measured force [N] (swing: the model's force), shape (nfeet, n, 3).
     #[getter]

@@ -120,6 +120,9 @@ def test_tau_is_the_transposed_frame_jacobian_times_the_wrench(foot: osc.Model) 
     data = foot.create_data()
     jac = osc.frame_jacobian(foot, data, q, "foot")
     np.testing.assert_allclose(e.tau, jac.T @ e.foot_wrenches_at_frame[0], rtol=1e-12, atol=1e-9)
+    # One body: its wrench is the foot's.
+    assert foot.joint_names == ["root_joint"]
+    np.testing.assert_allclose(e.body_wrenches, e.foot_wrenches, rtol=1e-14)
     # The foot wrench is the sum of the point forces, about the frame origin and the world origin.
     f = e.point_forces
     np.testing.assert_allclose(e.foot_wrenches[0, :3], f.sum(axis=0), rtol=1e-12)
@@ -239,6 +242,8 @@ def test_contact_errors(foot: osc.Model) -> None:
         (osc.InputError, "feet: expected a dict", lambda: osc.ContactModel(foot, feet=["foot"])),  # type: ignore[arg-type]
         (osc.InputError, "foot 'f', point 0: position", lambda: osc.ContactModel(foot, feet={"f": {"frame": "foot", "points": np.full((1, 3), np.nan)}})),
         (osc.InputError, "belt velocity [0.0, 0.0, 1.0] is not tangential", lambda: contact(foot, "gerritsen", belt_velocity=[0, 0, 1.0])),
+        (osc.InputError, "default sole layout of foot 'f': sole depth NaN", lambda: osc.ContactModel(foot, feet={"f": {"heel": "foot", "toes": "foot"}}, sole_depth=math.nan)),
+        (osc.InputError, "contact model: parameter 'cop_threshold' must be finite and ≥ 0, got -1", lambda: contact(foot, "gerritsen", cop_threshold=-1.0)),
         (osc.InputError, "belt_velocity: expected 3 numbers", lambda: contact(foot, "gerritsen", belt_velocity=[1.0, 0.0])),
         (osc.InputError, "ground: point [NaN, NaN, NaN] is not finite", lambda: osc.ContactModel(foot, feet={"f": {"frame": "foot", "points": sole(0.0)}}, ground_height=math.nan)),
         (osc.InputError, "contact state has 1 contact points, the contact model 8", lambda: c.evaluate(q, v, osc.ContactState(np.zeros((1, 3))))),

@@ -22,6 +22,7 @@ MASS = 72.6
 # 1.45 s), the defaults otherwise (Anderson law, 600 Hz, sole depth 0.055 m, 6 Hz low-pass).
 SETTINGS: dict[str, Any] = {"belt_velocity": [-1.13, 0.0, 0.0], "ground_height": -0.0075, "level_soles_at": [0.85, 1.45]}
 STATUSES = {"converged", "iteration_limit", "infeasible", "stalled", "solver_failure"}
+assert {s.value for s in osc.SampleStatus} == STATUSES
 
 
 @pytest.fixture(scope="module")
@@ -59,6 +60,7 @@ def test_shapes_and_consistency(stride: osc.FootTrajectories) -> None:
     assert r.status.shape == (2, n) and set(np.unique(r.status)) <= STATUSES
     assert r.stance.shape == (2, n) and r.stance.dtype == np.bool_
     assert r.iterations.shape == (2, n) and r.iterations.dtype == np.int64 and (r.iterations <= 30).all()
+    assert r.qp_solves.shape == (2, n) and (r.qp_solves <= r.iterations).all() and r.qp_solves.sum() > 0
     assert r.point_heights.shape == (2, n, 8) and r.point_normal_forces.shape == (2, n, 8)
     assert r.point_positions.shape == (2, n, 8, 3) and r.point_slip.shape == (2, n, 8, 3)
     # The deviations are the difference of the optimal and measured poses.
@@ -97,7 +99,7 @@ def test_subject01_meets_the_rust_tests_figures(stride: osc.FootTrajectories) ->
         assert np.linalg.norm(r.grf_force[f][swing], axis=1).max() < 5.0
     # Right foot flat (0.74–1.13 s) converges to the measured wrench.
     flat = (r.time >= 0.74) & (r.time <= 1.13)
-    assert (r.status[0][flat] == "converged").all()
+    assert (r.status[0][flat] == osc.SampleStatus.CONVERGED).all()
     assert np.abs(r.force_residual[0][flat]).max() < 1e-2
     assert np.abs(r.moment_residual[0][flat]).max() < 1e-3
 
@@ -111,7 +113,7 @@ def test_tables_and_write(stride: osc.FootTrajectories, tmp_path: Path) -> None:
     np.testing.assert_array_equal(tables["foot_rates.sto"].column("calcn_r_velocity_wz"), stride.velocity[0, :, 5])
     np.testing.assert_array_equal(tables["grf_measured.sto"].column("calcn_r_force_vy"), stride.measured_grf_force[0, :, 1])
     codes = tables["foot_solver.sto"].column("calcn_r_status")
-    names = np.array(["converged", "iteration_limit", "infeasible", "stalled", "solver_failure"])
+    names = np.array([s.value for s in osc.SampleStatus])  # the codes are the members' positions
     np.testing.assert_array_equal(names[codes.astype(int)], stride.status[0])
     paths = stride.write(tmp_path / "feet")
     assert [Path(p).name for p in paths] == list(tables)

@@ -52,6 +52,7 @@ from ._errors import (
     UnknownNameError,
 )
 from . import io
+from ._status import SampleStatus
 from ._osc import (
     ContactEvaluation,
     ContactModel,
@@ -110,6 +111,7 @@ __all__ = [
     "ContactEvaluation",
     "optimal_foot_trajectories",
     "FootTrajectories",
+    "SampleStatus",
     "io",
     "OscError",
     "InputError",

@@ -577,6 +577,10 @@ class ContactEvaluation:
     def saturated(self) -> NDArray[np.bool_]:
         """Anderson law: the friction cap binds, (npoints,)."""
     @property
+    def body_wrenches(self) -> _Array:
+        """The contact wrench [f; τ] on each moving body about the world origin, (njoints, 6),
+        rows in ``Model.joint_names`` order."""
+    @property
     def foot_wrenches(self) -> _Array:
         """Each foot's wrench [f; τ] about the world origin [N, N·m], (nfeet, 6)."""
     @property
@@ -734,13 +738,16 @@ class FootTrajectories:
         """|log(R_opt R_expᵀ)| [rad], (nfeet, n)."""
     @property
     def status(self) -> NDArray[np.str_]:
-        """Each sample's ``_Status``, (nfeet, n)."""
+        """Each sample's ``_Status``, (nfeet, n) (the values of ``osc_gait.SampleStatus``)."""
     @property
     def stance(self) -> NDArray[np.bool_]:
         """Measured normal force above ``stance_threshold``, (nfeet, n)."""
     @property
     def iterations(self) -> NDArray[np.int64]:
         """SQP iterations, (nfeet, n)."""
+    @property
+    def qp_solves(self) -> NDArray[np.int64]:
+        """How many of them called Clarabel (the others took the dense step), (nfeet, n)."""
     @property
     def force_residual(self) -> _Array:
         """Contact-model minus measured force [N] (swing: the model's force), (nfeet, n, 3)."""
