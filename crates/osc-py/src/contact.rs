@@ -15,7 +15,7 @@ use osc_contact::{
 use osc_core::spatial::{Force, Vector3};
 use osc_core::Data;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString, PyTuple};
+use pyo3::types::{PyBool, PyDict, PyString, PyTuple};
 use std::sync::{Arc, Mutex};
 
 /// The law names `read_law` knows.
@@ -30,18 +30,17 @@ pub fn law_name(law: &ContactLaw) -> &'static str {
     }
 }
 
-/// A number (int or float, not bool) or a sequence of numbers, as a list of floats.
+/// A number (not a bool; numpy scalars too) or a sequence of numbers, as a list of floats.
 fn numbers(py: Python<'_>, what: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let bad =
+        || input_error(py, format!("{what}: expected a number or a sequence of numbers, got {}", type_name(value)));
     if value.is_instance_of::<PyBool>() || value.is_instance_of::<PyString>() {
-        return Err(input_error(
-            py,
-            format!("{what}: expected a number or a sequence of numbers, got {}", type_name(value)),
-        ));
+        return Err(bad());
     }
-    if value.is_instance_of::<PyFloat>() || value.is_instance_of::<PyInt>() {
-        return Ok(vec![value.extract::<f64>()?]);
+    if value.hasattr("__len__")? {
+        return Ok(read_vector(value, what)?.as_slice().to_vec());
     }
-    Ok(read_vector(value, what)?.as_slice().to_vec())
+    value.extract::<f64>().map(|x| vec![x]).map_err(|_| bad())
 }
 
 /// The parameters of one law: (name, arity) in the order the builder applies them.

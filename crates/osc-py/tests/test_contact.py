@@ -257,3 +257,48 @@ def test_contact_errors(foot: osc.Model) -> None:
             call()
     with pytest.raises(TypeError):
         c.advance_state(q, c.evaluate(q, v), 1e-3)  # type: ignore[arg-type]
+
+
+def test_garbage_never_crashes(foot: osc.Model) -> None:
+    """Odd objects in every argument raise an OscError or a TypeError, nothing else."""
+    c = contact(foot, "anderson")
+    q, v = q_at(foot, 0.0), np.zeros(foot.nv)
+    e = c.evaluate(q, v)
+    garbage: list[Any] = [
+        None, 0, -1, 1.5, float("nan"), True, "x", b"bytes", {"a": 1}, {1, 2}, object(), [], [[]], [None], [1, "a"],
+        (1.0,), (1.0, 2.0, 3.0), np.zeros((2, 2)), np.zeros((8, 3)), np.array(1.0), np.float64(2.0), np.int64(3),
+        np.zeros(3, dtype=complex), iter([1.0, 2.0]), memoryview(b"xy"), foot, c, e,
+    ]  # fmt: skip
+    for g in garbage:
+        calls: list[Any] = [
+            lambda: osc.ContactModel(g),
+            lambda: osc.ContactModel(foot, g),
+            lambda: osc.ContactModel(foot, "anderson", g),
+            lambda: osc.ContactModel(foot, "anderson", {"friction": g}),
+            lambda: osc.ContactModel(foot, "hunt_crossley", {g: 1.0}),
+            lambda: osc.ContactModel(foot, feet=g),
+            lambda: osc.ContactModel(foot, feet={"f": g}),
+            lambda: osc.ContactModel(foot, feet={"f": {"frame": "foot", "points": g}}),
+            lambda: osc.ContactModel(foot, feet={"f": {"frame": g, "points": sole(0.0)}}),
+            lambda: osc.ContactModel(foot, feet={"f": {"frame": "foot", "points": sole(0.0), "bodies": g}}),
+            lambda: osc.ContactModel(foot, feet={"f": {"heel": g, "toes": "foot"}}),
+            lambda: contact(foot, "gerritsen", sole_depth=g),
+            lambda: contact(foot, "gerritsen", ground_height=g),
+            lambda: contact(foot, "gerritsen", belt_velocity=g),
+            lambda: contact(foot, "gerritsen", cop_threshold=g),
+            lambda: c.evaluate(g, v),
+            lambda: c.evaluate(q, g),
+            lambda: c.evaluate(q, v, g),
+            lambda: c.new_state(g),
+            lambda: c.advance_state(g, e, 1e-3),
+            lambda: c.advance_state(e.state, g, 1e-3),
+            lambda: c.advance_state(e.state, e, g),
+            lambda: osc.ContactState(g),
+            lambda: osc.ContactState(np.zeros((8, 3)), g),
+        ]
+        for call in calls:  # called at once, with this g
+            try:
+                call()
+            except (osc.OscError, TypeError):
+                pass
+    assert c.evaluate(q, v).normal_forces.shape == (8,)

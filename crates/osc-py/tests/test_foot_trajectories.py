@@ -181,3 +181,31 @@ def test_input_errors_without_shared_data(tmp_path: Path) -> None:
         osc.optimal_foot_trajectories(model, motion, missing, time_range=(1.0, 0.0))
     with pytest.raises(osc.ModelFileNotFoundError):
         osc.optimal_foot_trajectories(model, motion, missing)
+
+
+def test_garbage_never_crashes(tmp_path: Path) -> None:
+    """Odd objects in every argument and setting raise an OscError or a TypeError, nothing else
+    (settings that parse stop at the missing loads file)."""
+    model = osc.Model.human_lower_body()
+    motion = osc.io.Table([0.0, 0.01], ["pelvis_tx"], [[0.0], [0.0]])
+    missing = tmp_path / "missing.xml"
+    garbage: list[Any] = [
+        None, 0, -1, 1.5, float("nan"), True, "x", b"bytes", {"a": 1}, {1, 2}, object(), [], [[]], [None], [1, "a"],
+        (1.0,), (1.0, 2.0), (1.0, 2.0, 3.0), np.zeros((2, 2)), np.array(1.0), np.float64(2.0), np.int64(3),
+        np.zeros(3, dtype=complex), iter([1.0, 2.0]), memoryview(b"xy"), model, motion,
+    ]  # fmt: skip
+    keys = ["position_weight", "max_iterations", "law", "law_parameters", "belt_velocity", "max_deviation_rate", "wrench_penalty", "differentiation_cutoff", "lowpass_hz", "ground_height", "level_soles_at", "swing_clearance"]
+    for g in garbage:
+        calls: list[Any] = [
+            lambda: osc.optimal_foot_trajectories(g, motion, missing),
+            lambda: osc.optimal_foot_trajectories(model, g, missing),
+            lambda: osc.optimal_foot_trajectories(model, motion, g),
+            lambda: osc.optimal_foot_trajectories(model, motion, missing, g),
+            lambda: osc.optimal_foot_trajectories(model, motion, missing, time_range=g),
+            lambda: osc.optimal_foot_trajectories(model, motion, missing, {"law_parameters": {"shape": g}}),
+        ] + [lambda key=key: osc.optimal_foot_trajectories(model, motion, missing, {key: g}) for key in keys]
+        for call in calls:
+            try:
+                call()
+            except (osc.OscError, TypeError):
+                pass
