@@ -251,15 +251,10 @@ pub fn optimal_foot_trajectories(
     settings: Option<&Bound<'_, PyAny>>,
     time_range: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyFootTrajectories> {
-    let Some(osim) = model.osim.clone() else {
-        return Err(input_error(
-            py,
-            format!(
-                "model: optimal_foot_trajectories needs an OpenSim-style model (Model.from_osim or Model.human_lower_body); '{}' was built from URDF",
-                model.inner.name()
-            ),
-        ));
-    };
+    let osim = model.opensim(
+        py,
+        "optimal_foot_trajectories needs an OpenSim-style model (Model.from_osim or Model.human_lower_body)",
+    )?;
     let motion = Motion::read(py, "motion", motion)?;
     if external_loads.is_none() {
         return Err(input_error(py, "external_loads: the measured ground reactions are needed (an osc_gait.io.ExternalLoads or the path of its .xml), got None"));

@@ -90,6 +90,14 @@ impl PyModel {
         Self { inner: Arc::new(model), osim: None }
     }
 
+    /// The OpenSim import of a model from an .osim file (or the built-in model); for a URDF
+    /// model an `InputError` "model: {needs}; '<name>' was built from URDF".
+    pub fn opensim(&self, py: Python<'_>, needs: &str) -> PyResult<Arc<OsimModel>> {
+        self.osim
+            .clone()
+            .ok_or_else(|| input_error(py, format!("model: {needs}; '{}' was built from URDF", self.inner.name())))
+    }
+
     fn joint(&self, py: Python<'_>, name: &str) -> PyResult<&osc_core::JointModel> {
         let id = self.inner.joint_id(name).map_err(|e| core_error(py, e))?;
         Ok(self.inner.joint(id))

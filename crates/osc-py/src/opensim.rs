@@ -472,15 +472,7 @@ pub fn inverse_dynamics(
     lowpass_hz: Option<f64>,
     time_range: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyTable> {
-    let Some(osim) = model.osim.clone() else {
-        return Err(input_error(
-            py,
-            format!(
-                "model: inverse_dynamics needs a model imported from an .osim file (Model.from_osim); '{}' was built from URDF",
-                model.inner.name()
-            ),
-        ));
-    };
+    let osim = model.opensim(py, "inverse_dynamics needs a model imported from an .osim file (Model.from_osim)")?;
     let motion = Motion::read(py, "motion", motion)?;
     let loads = Loads::read(py, external_loads)?;
     let lowpass_hz = match lowpass_hz {
