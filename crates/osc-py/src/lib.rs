@@ -4,13 +4,16 @@
 //! `python/osc_gait/`). A thin layer: numpy arrays in and out, one Rust call per function with
 //! the GIL released, every Rust error raised as a class of the `osc_gait.OscError` hierarchy.
 //! The OpenSim workflow (storage tables, ExternalLoads, inverse dynamics) is in `opensim`, and
-//! reaches Python as `osc_gait.io` and `osc_gait.inverse_dynamics`.
+//! reaches Python as `osc_gait.io` and `osc_gait.inverse_dynamics`; the contact model is in
+//! `contact` (`osc_gait.ContactModel`), the optimal foot trajectories in `foot_trajectories`.
 //! Built by maturin (`pip install ./crates/osc-py`); not a default workspace member, so plain
 //! `cargo test` needs no Python.
 
 mod arrays;
 mod demo_trial;
+mod contact;
 mod errors;
+mod foot_trajectories;
 mod functions;
 mod model;
 mod opensim;
@@ -50,5 +53,10 @@ fn _osc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<track::PyTrackingResult>()?;
     m.add_function(wrap_pyfunction!(demo_trial::demo_trial, m)?)?;
     m.add_class::<demo_trial::PyDemoTrial>()?;
+    m.add_class::<contact::PyContactModel>()?;
+    m.add_class::<contact::PyContactState>()?;
+    m.add_class::<contact::PyContactEvaluation>()?;
+    m.add_function(wrap_pyfunction!(foot_trajectories::optimal_foot_trajectories, m)?)?;
+    m.add_class::<foot_trajectories::PyFootTrajectories>()?;
     Ok(())
 }

@@ -26,6 +26,16 @@ inverse-dynamics tool::
     tau = osc.inverse_dynamics(model, "subject01_walk1_ik.mot", "subject01_walk1_grf.xml")
     tau.column("knee_angle_r_moment")
 
+Contact and optimal feet: ``ContactModel(model, law="anderson")`` puts the default 8-point sole
+layout on each foot and evaluates the ground's forces at ``(q, v)`` (``evaluate``; the Anderson
+set points are an explicit ``ContactState``, advanced only by ``advance_state``);
+``optimal_foot_trajectories(model, motion, external_loads)`` solves METHOD §5's foot poses that
+reproduce the measured ground reactions::
+
+    feet = osc.optimal_foot_trajectories(model, "subject01_walk1_ik.mot", "subject01_walk1_grf.xml",
+                                         settings={"belt_velocity": [-1.13, 0.0, 0.0]})
+    feet.position, feet.velocity, feet.status      # (2, n, 3), (2, n, 6), (2, n) str
+
 Arrays in: anything numpy reads as a 1-D array of real numbers; float64 contiguous arrays are
 read without a copy. Arrays out: fresh float64 numpy arrays. The GIL is released during each
 computation. Errors: see ``osc_gait.OscError`` and its subclasses.
@@ -42,10 +52,15 @@ from ._errors import (
     UnknownNameError,
 )
 from . import io
+from ._status import SampleStatus
 from ._osc import (
+    ContactEvaluation,
+    ContactModel,
+    ContactState,
     Coordinate,
     Data,
     DemoTrial,
+    FootTrajectories,
     ImportSummary,
     Model,
     TrackingResult,
@@ -64,6 +79,7 @@ from ._osc import (
     inverse_dynamics,
     kinetic_energy,
     nonlinear_effects,
+    optimal_foot_trajectories,
     potential_energy,
     rnea,
     track,
@@ -94,6 +110,12 @@ __all__ = [
     "TrackingResult",
     "demo_trial",
     "DemoTrial",
+    "ContactModel",
+    "ContactState",
+    "ContactEvaluation",
+    "optimal_foot_trajectories",
+    "FootTrajectories",
+    "SampleStatus",
     "io",
     "OscError",
     "InputError",

@@ -48,6 +48,11 @@ __all__ = [
     "track",
     "DemoTrial",
     "demo_trial",
+    "ContactModel",
+    "ContactState",
+    "ContactEvaluation",
+    "FootTrajectories",
+    "optimal_foot_trajectories",
 ]
 
 __version__: str
@@ -538,4 +543,321 @@ def demo_trial() -> DemoTrial:
         trial = osc_gait.demo_trial()
         result = osc_gait.track(trial.model, trial.motion, trial.external_loads,
                                 settings=trial.settings, time_range=trial.time_range)
+_LawName: TypeAlias = Literal["gerritsen", "anderson", "hunt_crossley"]
+"""The contact laws of osc-contact, each with its published defaults:
+
+- "gerritsen": ``stiffness`` k = 5e7 N/m³, ``damping`` b = 0.85 s/m, ``friction`` μ = 1,
+  ``transition_velocity`` v0 = 0.01 m/s;
+- "anderson" (Simbody's ExponentialSpringForce): ``shape`` (d0, d1, d2) = (0.0065905 m, 0.5336 N,
+  1150 m⁻¹), ``normal_viscosity`` 0.5 s/m, ``max_normal_force`` 1e5 N, ``shear_stiffness``
+  20000 N/m, ``shear_viscosity`` 2√(k_t·1 kg) N·s/m (reset by ``shear_stiffness``), ``friction``
+  (μ_s, μ_k) = (0.7, 0.5), ``sliding_time_constant`` 0.01 s, ``settle_velocity`` 0.01 m/s;
+- "hunt_crossley" (smooth spheres): ``radius`` 0.032 m, ``stiffness`` 1e6 N/m², ``dissipation``
+  2 s/m, ``friction`` (μ_s, μ_d, μ_v) = (0.8, 0.8, 0.5 s/m), ``transition_velocity`` 0.2 m/s,
+  ``smoothing`` (c_f, b_d, b_v) = (1e-5, 300 m⁻¹, 50 s/m).
+"""
+_LawParameters: TypeAlias = Mapping[str, float | Sequence[float]]
+"""Changes to a law's defaults, by the names above (a float, or a sequence for a group)."""
+_Foot: TypeAlias = Mapping[str, Any]
+"""A foot: ``{"heel": body, "toes": body}`` (the default 8-point sole layout, ``sole_depth`` below
+the heel body's origin; the foot frame is the heel body's) or ``{"frame": name, "points": (n, 3),
+"bodies": [name] * n}`` (explicit points [m] in the frames ``bodies``, default all in ``frame``)."""
+
+@final
+class ContactState:
+    """The explicit contact state: each point's shear-spring set point (on the ground plane) and
+    sliding fraction, used by the Anderson law (the other laws ignore it). Immutable; the next
+    state is ``ContactModel.advance_state``'s result.
+
+    ``ContactState(set_points (npoints, 3) [m], sliding (npoints,) in [0, 1] = 0)``.
+    """
+
+    def __new__(cls, set_points: ArrayLike, sliding: ArrayLike | None = None) -> ContactState: ...
+    @property
+    def set_points(self) -> _Array:
+        """Set points [m], shape (npoints, 3), world coordinates."""
+    @property
+    def sliding(self) -> _Array:
+        """Sliding fractions (0: sticking, μ_s; 1: sliding, μ_k), shape (npoints,)."""
+    def __len__(self) -> int:
+        """Number of contact points."""
+
+@final
+class ContactEvaluation:
+    """One ``ContactModel.evaluate``: world axes, SI units, fresh arrays on each access.
+    Per-point arrays follow the contact model's point order, per-foot arrays ``ContactModel.feet``."""
+
+    @property
+    def state(self) -> ContactState:
+        """The state evaluated with (pass it to ``advance_state``)."""
+    @property
+    def point_positions(self) -> _Array:
+        """Where each point's force acts [m], (npoints, 3) (spheres: midway between sphere and plane)."""
+    @property
+    def point_velocities(self) -> _Array:
+        """Velocity of the body's material point there [m/s], (npoints, 3)."""
+    @property
+    def point_forces(self) -> _Array:
+        """The ground's force on the body, F_n n + F_t [N], (npoints, 3)."""
+    @property
+    def normal_forces(self) -> _Array:
+        """F_n [N], (npoints,)."""
+    @property
+    def tangential_forces(self) -> _Array:
+        """F_t [N], in the ground plane, (npoints, 3)."""
+    @property
+    def heights(self) -> _Array:
+        """Height of each body point above the plane [m] (negative: penetration), (npoints,)."""
+    @property
+    def normal_velocities(self) -> _Array:
+        """Rate of the height [m/s], (npoints,)."""
+    @property
+    def slip(self) -> _Array:
+        """Tangential slip relative to the belt [m/s], (npoints, 3)."""
+    @property
+    def saturated(self) -> NDArray[np.bool_]:
+        """Anderson law: the friction cap binds, (npoints,)."""
+    @property
+    def body_wrenches(self) -> _Array:
+        """The contact wrench [f; τ] on each moving body about the world origin, (njoints, 6),
+        rows in ``Model.joint_names`` order."""
+    @property
+    def foot_wrenches(self) -> _Array:
+        """Each foot's wrench [f; τ] about the world origin [N, N·m], (nfeet, 6)."""
+    @property
+    def foot_wrenches_at_frame(self) -> _Array:
+        """The same about each foot frame's origin, (nfeet, 6): ``rnea(..., external={frame: w})``'s form."""
+    @property
+    def foot_frame_origins(self) -> _Array:
+        """Each foot frame's origin [m], (nfeet, 3)."""
+    @property
+    def grf_force(self) -> _Array:
+        """Force-plate convention: the ground's force on each foot [N], (nfeet, 3)."""
+    @property
+    def cop(self) -> _Array:
+        """Centre of pressure on the ground plane [m], (nfeet, 3); unloaded: the points' centroid, projected."""
+    @property
+    def free_moment(self) -> _Array:
+        """Free moment about the COP, along the normal [N·m], (nfeet, 3); zero if unloaded."""
+    @property
+    def normal_force(self) -> _Array:
+        """n·F [N], (nfeet,)."""
+    @property
+    def loaded(self) -> NDArray[np.bool_]:
+        """n·F above ``cop_threshold``: COP and free moment are meaningful, (nfeet,)."""
+    @property
+    def tau(self) -> _Array:
+        """Generalized contact forces τ = Σ Jᵀ w [N·m or N], (nv,), v order."""
+
+@final
+class ContactModel:
+    """Foot–ground contact of one model: a law, the ground plane (normal −g/|g|, optionally a
+    moving belt) and contact points on the feet; immutable once built.
+
+    ``law`` by name with its published defaults (see ``_LawName``), changed by
+    ``law_parameters``. ``feet``: None for the two feet of an OpenSim gait model ("right" on
+    ``calcn_r``/``toes_r``, "left" on ``calcn_l``/``toes_l``, the default 8-point sole layout
+    ``sole_depth`` [m] below the calcaneus origin, sphere centres lifted by the radius), or a dict
+    {foot name: ``_Foot``}. ``ground_height`` [m] along −g, ``belt_velocity`` [m/s] (tangential),
+    ``cop_threshold`` [N]. Raises ``InputError`` for an unknown law or parameter, a value out of
+    range, a belt not tangential; ``UnknownNameError`` for a body the model does not have.
+    """
+
+    def __new__(
+        cls,
+        model: Model,
+        law: _LawName = "gerritsen",
+        law_parameters: _LawParameters | None = None,
+        feet: Mapping[str, _Foot] | None = None,
+        sole_depth: float = 0.0,
+        ground_height: float = 0.0,
+        belt_velocity: ArrayLike | None = None,
+        cop_threshold: float = 1.0,
+    ) -> ContactModel: ...
+    def new_state(self, q: ArrayLike) -> ContactState:
+        """Set points at the points' current positions on the ground (no stretch), not sliding."""
+    def evaluate(self, q: ArrayLike, v: ArrayLike, state: ContactState | None = None) -> ContactEvaluation:
+        """The ground's forces at (q, v) with ``state`` (default ``new_state(q)``); nothing is changed."""
+    def advance_state(self, state: ContactState, evaluation: ContactEvaluation, dt: float) -> ContactState:
+        """The state ``dt`` [s] later, from the evaluation at the step's start (a new object).
+        ``InputError`` for an evaluation of another contact model or a negative/NaN ``dt``."""
+    @property
+    def feet(self) -> list[str]:
+        """Foot names, the order of every per-foot array."""
+    @property
+    def foot_frames(self) -> list[str]:
+        """Each foot's reference frame."""
+    @property
+    def npoints(self) -> int: ...
+    @property
+    def point_feet(self) -> NDArray[np.int64]:
+        """The foot of each point, (npoints,)."""
+    @property
+    def point_frames(self) -> list[str]:
+        """The frame each point is given in."""
+    @property
+    def point_positions(self) -> _Array:
+        """Each point's position in its frame [m], (npoints, 3)."""
+    @property
+    def law(self) -> _LawName: ...
+    @property
+    def law_parameters(self) -> dict[str, float | tuple[float, ...]]:
+        """The law's parameters, the keys ``law_parameters`` takes."""
+    @property
+    def ground_point(self) -> _Array:
+        """A point of the ground plane [m], (3,)."""
+    @property
+    def ground_normal(self) -> _Array:
+        """The unit normal −g/|g|, (3,)."""
+    @property
+    def belt_velocity(self) -> _Array:
+        """[m/s], (3,)."""
+    @property
+    def cop_threshold(self) -> float:
+        """[N]."""
+
+_Status: TypeAlias = Literal["converged", "iteration_limit", "infeasible", "stalled", "solver_failure"]
+"""How one sample's SQP ended (``FootTrajectories.status``)."""
+
+@final
+class FootTrajectories:
+    """The result of ``optimal_foot_trajectories``: per foot (first axis, ``feet``) and sample
+    (second axis, ``time``), world axes, SI units; fresh arrays on each access."""
+
+    @property
+    def time(self) -> _Array:
+        """Sample times [s], (n,)."""
+    @property
+    def feet(self) -> list[str]:
+        """The foot bodies (``calcn_r``, ``calcn_l``)."""
+    @property
+    def law(self) -> _LawName: ...
+    @property
+    def ground_height(self) -> float:
+        """Ground height along −g [m] (given, or the median loaded COP height)."""
+    @property
+    def swing_clearance(self) -> float:
+        """[m]."""
+    @property
+    def sample_rate(self) -> float:
+        """[Hz]."""
+    @property
+    def wall_time(self) -> float:
+        """Wall time of the SQP [s]."""
+    @property
+    def position(self) -> _Array:
+        """X_opt: the solved foot-frame origins [m], (nfeet, n, 3)."""
+    @property
+    def rotation(self) -> _Array:
+        """X_opt's rotations world_R_foot, (nfeet, n, 3, 3)."""
+    @property
+    def measured_position(self) -> _Array:
+        """X_exp: the measured (filtered IK) foot origins [m], (nfeet, n, 3)."""
+    @property
+    def measured_rotation(self) -> _Array:
+        """X_exp's rotations, (nfeet, n, 3, 3)."""
+    @property
+    def smoothed_position(self) -> _Array:
+        """The smoothing spline of X_opt (what the tracker follows) [m], (nfeet, n, 3)."""
+    @property
+    def smoothed_rotation(self) -> _Array:
+        """Its rotations, (nfeet, n, 3, 3)."""
+    @property
+    def velocity(self) -> _Array:
+        """[ṗ; ω] of the smooth differentiation, at the foot origin [m/s, rad/s], (nfeet, n, 6)."""
+    @property
+    def acceleration(self) -> _Array:
+        """[p̈; ω̇] [m/s², rad/s²], (nfeet, n, 6)."""
+    @property
+    def deviation(self) -> _Array:
+        """[p_opt − p_exp; log(R_opt R_expᵀ)] [m, rad], (nfeet, n, 6)."""
+    @property
+    def position_deviation(self) -> _Array:
+        """|p_opt − p_exp| [m], (nfeet, n)."""
+    @property
+    def rotation_deviation(self) -> _Array:
+        """|log(R_opt R_expᵀ)| [rad], (nfeet, n)."""
+    @property
+    def status(self) -> NDArray[np.str_]:
+        """Each sample's ``_Status``, (nfeet, n) (the values of ``osc_gait.SampleStatus``)."""
+    @property
+    def stance(self) -> NDArray[np.bool_]:
+        """Measured normal force above ``stance_threshold``, (nfeet, n)."""
+    @property
+    def iterations(self) -> NDArray[np.int64]:
+        """SQP iterations, (nfeet, n)."""
+    @property
+    def qp_solves(self) -> NDArray[np.int64]:
+        """How many of them called Clarabel (the others took the dense step), (nfeet, n)."""
+    @property
+    def force_residual(self) -> _Array:
+        """Contact-model minus measured force [N] (swing: the model's force), (nfeet, n, 3)."""
+    @property
+    def moment_residual(self) -> _Array:
+        """Contact-model minus measured moment about the measured COP [N·m], (nfeet, n, 3)."""
+    @property
+    def grf_force(self) -> _Array:
+        """The contact model's force at X_opt [N], (nfeet, n, 3)."""
+    @property
+    def grf_cop(self) -> _Array:
+        """The contact model's COP [m], (nfeet, n, 3)."""
+    @property
+    def grf_free_moment(self) -> _Array:
+        """The contact model's free moment [N·m], (nfeet, n, 3)."""
+    @property
+    def measured_grf_force(self) -> _Array:
+        """[N], (nfeet, n, 3)."""
+    @property
+    def measured_grf_cop(self) -> _Array:
+        """[m], (nfeet, n, 3)."""
+    @property
+    def measured_grf_free_moment(self) -> _Array:
+        """[N·m], (nfeet, n, 3)."""
+    @property
+    def point_heights(self) -> _Array:
+        """Contact points' heights above the plane at X_opt [m], (nfeet, n, npoints)."""
+    @property
+    def point_normal_forces(self) -> _Array:
+        """[N], (nfeet, n, npoints)."""
+    @property
+    def point_positions(self) -> _Array:
+        """[m], (nfeet, n, npoints, 3)."""
+    @property
+    def point_slip(self) -> _Array:
+        """Slip relative to the belt [m/s], (nfeet, n, npoints, 3)."""
+    def tables(self) -> dict[str, Table]:
+        """``foot_poses.sto``, ``foot_rates.sto``, ``grf_model.sto``, ``grf_measured.sto``,
+        ``foot_solver.sto`` (status codes 0 converged, 1 iteration limit, 2 infeasible,
+        3 stalled, 4 solver failure)."""
+    def write(self, folder: _Path) -> list[str]:
+        """Writes the tables into ``folder``; returns the paths."""
+
+def optimal_foot_trajectories(
+    model: Model,
+    motion: Table | _Path,
+    external_loads: ExternalLoads | _Path,
+    settings: dict[str, Any] | None = None,
+    time_range: tuple[float, float] | Sequence[float] | None = None,
+) -> FootTrajectories:
+    """METHOD §5 for a measured trial, as ``track`` computes it before simulating: measured feet
+    (forward kinematics of the low-passed coordinates), the per-sample SQP that makes the contact
+    model reproduce the measured GRF (stance) or keeps the sole clear (swing), and the smooth
+    differentiation of X_opt.
+
+    ``model`` from ``Model.from_osim`` (gait2392 feet ``calcn_*``/``toes_*``); ``motion`` IK
+    coordinates; ``external_loads`` one force per foot body, expressed in ground (as
+    ``inverse_dynamics`` takes it); ``time_range`` default the span both cover. ``settings``
+    (validated by osc-opt's builder; defaults in brackets): ``position_weight`` [1 m⁻²],
+    ``rotation_weight`` [0.01 rad⁻²], ``force_tolerance`` [1e-3 N], ``moment_tolerance``
+    [1e-4 N·m], ``step_tolerance`` [1e-9], ``max_iterations`` [30], ``trust_radius`` [0.01 m],
+    ``sample_rate`` [600 Hz], ``law`` ["anderson"], ``law_parameters``, ``belt_velocity``
+    [[0, 0, 0] m/s], ``stance_threshold`` [20 N], ``swing_clearance`` [where the law gives
+    0.05 N per point], ``max_position_deviation`` [0.05 m], ``max_rotation_deviation``
+    [0.35 rad], ``max_deviation_rate`` [[0.2 m/s, 2 rad/s] or None], ``wrench_penalty`` [None or
+    [N, N·m]], ``sole_depth`` [0.055 m], ``differentiation_cutoff`` [20 Hz or None],
+    ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
+    ``level_soles_at`` [None, or the times (right, left) of a foot-flat sample at which each
+    sole is levelled with the ground]. Raises ``InputError`` for an unknown key, a value of the
+    wrong type or out of range, inputs that do not fit (no force on a foot body, a time range
+    outside the data).
     """
