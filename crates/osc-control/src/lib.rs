@@ -5,6 +5,7 @@
 //! projected into the dynamically consistent null space, and the generalized forces of the root
 //! (pelvis) dofs are the residuals. The forward simulation loop comes with the next step.
 
+pub mod as_measured;
 pub mod controller;
 pub mod dense_lu;
 pub mod error;
