@@ -2,23 +2,15 @@
 //! coordinates locked at 0; treadmill belt −1.13 m/s): METHOD §8's metrics against the issue's
 //! thresholds, and the torques against OpenSim's own inverse dynamics.
 
-#[path = "contact_support/mod.rs"]
-mod support;
+#[path = "track_support/mod.rs"]
+mod track_support;
 
 use osc::control::*;
 use osc::core::spatial::Vector3;
-use osc::io::inverse_dynamics::AppliedLoads;
-use support::shared_dir;
-
-const STRIDE: (f64, f64) = (0.618, 1.852);
+use track_support::{subject01, STRIDE};
 
 fn run() -> Option<TrackingResult> {
-    let dir = shared_dir()?.join("data/opensim-gait2392");
-    let locks: Vec<(String, Option<f64>)> =
-        ["lumbar_extension", "lumbar_bending", "lumbar_rotation"].iter().map(|c| (c.to_string(), Some(0.0))).collect();
-    let osim = osc::io::osim::load_osim(dir.join("subject01_simbody.osim"), &locks).unwrap();
-    let ik = osc::io::storage::read_storage(dir.join("subject01_walk1_ik.mot")).unwrap();
-    let (loads, data) = osc::io::external_loads::load_data(dir.join("subject01_walk1_grf.xml")).unwrap();
+    let trial = subject01()?;
     // For exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp, s⁻²>.
     let substeps = std::env::var("OSC_SUBSTEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
     let mut builder = TrackSettings::builder().belt_velocity(Vector3::new(-1.13, 0.0, 0.0)).substeps(substeps);
@@ -27,7 +19,7 @@ fn run() -> Option<TrackingResult> {
         builder = builder.controller(ControllerSettings { foot_kp: kp, foot_kv: 2.0 * kp.sqrt(), ..c });
     }
     let settings = builder.build().unwrap();
-    let r = track(&osim, &ik, &AppliedLoads { loads, data }, &settings, Some(STRIDE)).unwrap();
+    let r = track(&trial.osim, &trial.motion, &trial.loads, &settings, Some(STRIDE)).unwrap();
     println!("{}", serde_json::to_string_pretty(&r.metrics).unwrap());
     Some(r)
 }
