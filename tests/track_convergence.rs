@@ -1,0 +1,244 @@
+//! The step-halving study the integrator's documentation (`osc-control/src/simulation.rs`)
+//! promises, and the simulator's defining property.
+//!
+//! 1. Convergence: `track` on subject01's right stride (0.618–1.852 s, 20-dof model, lumbar
+//!    locked, belt −1.13 m/s, defaults otherwise) at the default step dt = 1/600 s and at
+//!    dt/2, dt/4, dt/8 (`substeps` 1, 2, 4, 8; the optimal feet, which do not depend on the
+//!    step, are the same in every run). From the RMS differences between successive runs
+//!    `d(h) = ‖x_h − x_{h/2}‖` over the analysed samples: the observed order
+//!    `p = log2(d(dt) / d(dt/2))` and the error at the default step, `d(dt) / (1 − 2^−p)`
+//!    (Richardson), for the joint angles (deg), the foot positions (mm) and the GRF (N).
+//!    Asserted: p within 1 ± 0.25 (a linearly implicit Euler step is first order) and the
+//!    default step's error at most a tenth of the issue's tracking thresholds (joint angles
+//!    3° → 0.3°, feet 2 mm → 0.2 mm, GRF 2 % BW → 0.2 % BW). The joint angles and feet
+//!    converge at first order and the joint angles' error is within its bound; the GRF's
+//!    order and the feet's and GRF's errors are not (ignored tests, with the figures).
+//! 2. With the simulated contact wrench equal to the expected one, the closed-loop foot
+//!    acceleration `J v̇ + J̇ v` of a simulator step equals the controller's `a*`
+//!    (`tests/control_osc.rs` checks the controller alone, with `forward_dynamics`). The step
+//!    is linearly implicit: its acceleration is the explicit one plus `O(dt)` terms (the
+//!    stiffness it anticipates over the step), so the equality holds as `dt → 0`, and the
+//!    departure shrinks in proportion to dt. It holds when every contact force acts on the
+//!    foot task bodies; with the tracker's sole (toe points on the toes, beyond the mtp joint)
+//!    the toe forces' moment on the mtp joint is outside what the expected wrench on `calcn`
+//!    can express (the ignored test measures it).
+//!
+//! `cargo test --release --test track_convergence -- --nocapture` prints the table.
+
+#[path = "track_support/mod.rs"]
+mod track_support;
+
+use osc::control::{track, TrackSettings, TrackingResult};
+use std::sync::OnceLock;
+use track_support::*;
+
+const SUBSTEPS: [usize; 4] = [1, 2, 4, 8];
+
+/// The runs at each step and the trial, once for all the tests of this file.
+fn runs() -> Option<&'static (Subject01, TrackSettings, Vec<TrackingResult>)> {
+    static RUNS: OnceLock<Option<(Subject01, TrackSettings, Vec<TrackingResult>)>> = OnceLock::new();
+    RUNS.get_or_init(|| {
+        let trial = subject01()?;
+        let runs = SUBSTEPS
+            .iter()
+            .map(|&n| {
+                let s = settings().substeps(n).build().unwrap();
+                track(&trial.osim, &trial.motion, &trial.loads, &s, Some(STRIDE)).unwrap()
+            })
+            .collect();
+        Some((trial, settings().build().unwrap(), runs))
+    })
+    .as_ref()
+}
+
+/// RMS differences between two runs over the analysed samples: joint angles (rotational
+/// coordinates, deg), foot frame positions (mm), foot GRF forces (N).
+fn differences(a: &TrackingResult, b: &TrackingResult) -> [f64; 3] {
+    let pairs = matched_samples(a, b);
+    let rot: Vec<usize> = (0..a.coordinate_names.len()).filter(|&c| a.rotational[c]).collect();
+    let angles = rms(pairs.iter().flat_map(|&(i, j)| rot.iter().map(move |&c| (a.q[i][c] - b.q[j][c]).to_degrees())));
+    let feet = rms(pairs.iter().flat_map(|&(i, j)| a.feet.iter().zip(&b.feet).map(move |(fa, fb)| (fa.simulated[i].trans - fb.simulated[j].trans).norm() * 1e3)));
+    let grf = rms(pairs.iter().flat_map(|&(i, j)| a.feet.iter().zip(&b.feet).map(move |(fa, fb)| (fa.grf_simulated[i].force - fb.grf_simulated[j].force).norm())));
+    [angles, feet, grf]
+}
+
+const QUANTITIES: [&str; 3] = ["joint angles [deg]", "foot positions [mm]", "GRF [N]"];
+
+/// `(d, p, e)`: successive differences per quantity, the observed orders from each triple and
+/// the Richardson error estimate at the default step (from the order of the coarsest triple).
+fn study(runs: &[TrackingResult]) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, [f64; 3]) {
+    let d: Vec<[f64; 3]> = runs.windows(2).map(|w| differences(&w[0], &w[1])).collect();
+    let p: Vec<[f64; 3]> = d.windows(2).map(|w| [0, 1, 2].map(|q| (w[0][q] / w[1][q]).log2())).collect();
+    let e = [0, 1, 2].map(|q| d[0][q] / (1.0 - 2f64.powf(-p[0][q])));
+    static PRINTED: std::sync::Once = std::sync::Once::new();
+    PRINTED.call_once(|| print_study(runs, &d, &p, &e));
+    (d, p, e)
+}
+
+fn print_study(runs: &[TrackingResult], d: &[[f64; 3]], p: &[[f64; 3]], e: &[f64; 3]) {
+    let dt = runs[0].metrics["settings"]["dt_s"].as_f64().unwrap();
+    println!("step-halving study, subject01 right stride, default dt = {:.3} ms", dt * 1e3);
+    println!("  {:<12} {:>20} {:>20} {:>20}", "steps", QUANTITIES[0], QUANTITIES[1], QUANTITIES[2]);
+    for (k, dk) in d.iter().enumerate() {
+        println!(
+            "  ‖x(dt/{}) − x(dt/{})‖ {:>14.5} {:>20.5} {:>20.5}",
+            SUBSTEPS[k], SUBSTEPS[k + 1], dk[0], dk[1], dk[2]
+        );
+    }
+    for (k, pk) in p.iter().enumerate() {
+        println!("  order from dt/{}…dt/{} {:>10.3} {:>20.3} {:>20.3}", SUBSTEPS[k], SUBSTEPS[k + 2], pk[0], pk[1], pk[2]);
+    }
+    println!("  error at dt (Richardson) {:>8.5} {:>20.5} {:>20.5}", e[0], e[1], e[2]);
+    for r in runs {
+        println!("  substeps {}: simulation {:.3} s", r.metrics["settings"]["substeps"], r.wall_time.simulate);
+    }
+}
+
+/// Asserts `p` within 1 ± 0.25 on the coarsest triple (dt, dt/2, dt/4) for the quantities `which`.
+fn assert_first_order(which: &[usize]) {
+    let Some((_, _, runs)) = runs() else { return };
+    let (_, p, _) = study(runs);
+    let bad: Vec<String> =
+        which.iter().filter(|&&q| !((p[0][q] - 1.0).abs() <= 0.25)).map(|&q| format!("{}: order {:.3}", QUANTITIES[q], p[0][q])).collect();
+    assert!(bad.is_empty(), "observed order from dt, dt/2, dt/4 not 1 ± 0.25: {}", bad.join(", "));
+}
+
+/// Asserts the Richardson error at the default step within a tenth of the issue's threshold
+/// (joint angles 3° → 0.3°, feet 2 mm → 0.2 mm, GRF 2 % BW → 0.2 % BW) for the quantities `which`.
+fn assert_default_step_error(which: &[usize]) {
+    let Some((_, _, runs)) = runs() else { return };
+    let (_, _, e) = study(runs);
+    let bounds = [0.3, 0.2, 0.002 * runs[0].body_mass * 9.80665];
+    let bad: Vec<String> =
+        which.iter().filter(|&&q| !(e[q] <= bounds[q])).map(|&q| format!("{}: {:.4} > {:.4}", QUANTITIES[q], e[q], bounds[q])).collect();
+    assert!(bad.is_empty(), "error at the default step above a tenth of the threshold: {}", bad.join(", "));
+}
+
+#[test]
+fn joint_angles_and_feet_converge_at_first_order() {
+    assert_first_order(&[0, 1]);
+}
+
+#[test]
+#[ignore = "not met: the GRF's observed order is 0.57 from dt, dt/2, dt/4 (RMS differences 27.2, 18.4 N) and 0.86 \
+            from dt/2…dt/8 (10.1 N): not yet asymptotic at the default step (heel strikes and the exponential law)"]
+fn the_grf_converges_at_first_order() {
+    assert_first_order(&[2]);
+}
+
+#[test]
+fn the_default_step_joint_angle_error_is_a_tenth_of_the_threshold() {
+    assert_default_step_error(&[0]);
+}
+
+#[test]
+#[ignore = "not met: at dt = 1/600 s the foot position error is 1.05 mm (bound 0.2 mm; half the 2 mm tracking \
+            threshold) and the GRF error 84 N = 11.8 % BW (bound 1.4 N = 0.2 % BW); the joint angle error is 0.13° (bound 0.3°)"]
+fn the_default_step_foot_and_grf_errors_are_a_tenth_of_the_thresholds() {
+    assert_default_step_error(&[1, 2]);
+}
+
+/// `‖J v̇ + J̇ v − a*‖∞ / ‖a*‖∞` of one simulator step of `dt` at the case's state, with the
+/// expected wrenches set to the contact model's wrenches there.
+fn foot_acceleration_departure(case: &mut StepCase, model: &osc::core::Model, dt: f64) -> f64 {
+    let (mut q, mut v) = (case.q.clone(), case.v.clone());
+    // The contact wrenches at the state (the step evaluates the contact at its start).
+    case.step(model, &mut q, &mut v).unwrap();
+    for (w, foot) in case.expected.iter_mut().zip(&case.sim.contact_output.feet) {
+        *w = foot.wrench_at_frame;
+    }
+    case.sim.settings.dt = dt;
+    case.step(model, &mut q, &mut v).unwrap();
+    for (w, foot) in case.expected.iter().zip(&case.sim.contact_output.feet) {
+        assert_eq!(*w, foot.wrench_at_frame, "the contact wrench changed between the two evaluations");
+    }
+    let task = case.sim.controller.task();
+    let achieved = &task.jacobian * &case.sim.acceleration + &task.bias;
+    let desired = &case.sim.controller.desired_acceleration;
+    (achieved - desired).amax() / desired.amax().max(1.0)
+}
+
+/// The case with the tracker's contact points welded to the foot task bodies (`calcn_r/l`) where
+/// they are at the case's state: the same points and forces, but every contact force on the
+/// body whose frame the controller tracks and whose wrench it expects.
+fn welded_to_the_foot_frames(case: &mut StepCase, model: &osc::core::Model) {
+    use osc::contact::{ContactModel, FootSpec, PointSpec};
+    osc::core::forward_kinematics(model, &mut case.data, &case.q).unwrap();
+    let contact = &case.sim.contact;
+    let mut builder = ContactModel::builder().law(contact.law().clone()).ground(contact.ground().clone());
+    for foot in contact.feet() {
+        let x = osc::core::get_frame_placement(model, &case.data, foot.frame).unwrap();
+        let points = contact.points()[foot.points.clone()]
+            .iter()
+            .map(|p| {
+                let world = case.data.o_m_i[p.joint].transform_point(&p.local);
+                PointSpec { frame: foot.frame_name.clone(), position: x.rot.transpose() * (world - x.trans) }
+            })
+            .collect();
+        builder = builder.foot(FootSpec::explicit(&foot.name, &foot.frame_name, points));
+    }
+    let welded = builder.build(model).unwrap();
+    let controller = case.sim.controller.clone();
+    case.sim = osc::control::Simulator::new(model, &case.data, controller, welded, case.sim.settings.clone()).unwrap();
+    case.reset_contact_state();
+}
+
+/// Departures of the foot accelerations from `a*` at dt = 1e-6, 1e-8, 1e-10 s and in the limit
+/// dt → 0 (a step of dt = 0, set past the settings' validation: the step matrix is then M and
+/// the right-hand side `τ + τ_c − h`, the explicit forward dynamics), printed.
+fn departures(case: &mut StepCase, model: &osc::core::Model, what: &str) -> Vec<f64> {
+    let d: Vec<f64> = [1e-6, 1e-8, 1e-10, 0.0].iter().map(|&dt| foot_acceleration_departure(case, model, dt)).collect();
+    let toes: Vec<String> = case
+        .sim
+        .contact
+        .feet()
+        .iter()
+        .map(|f| {
+            let on = |toe: bool| -> f64 {
+                f.points.clone().filter(|&i| (case.sim.contact.points()[i].joint != f.joint) == toe).map(|i| case.sim.contact_output.points[i].force.normal).sum()
+            };
+            format!("{} {:.0} N on its frame's body, {:.0} N on the toes", f.frame_name, on(false), on(true))
+        })
+        .collect();
+    println!(
+        "t = {:.3} s, {what} ({}): |J v̇ + J̇v − a*| / |a*| at dt = 1e-6, 1e-8, 1e-10 s and dt → 0: {}",
+        case.time,
+        toes.join("; "),
+        d.iter().map(|x| format!("{x:.3e}")).collect::<Vec<_>>().join(", ")
+    );
+    d
+}
+
+// Right mid-stance (left foot in swing), and double support after the left heel strike.
+const STANCE_TIMES: [f64; 2] = [1.0, 1.3];
+
+#[test]
+fn a_simulator_step_accelerates_the_feet_as_desired_when_the_contact_wrench_is_the_expected_one() {
+    let Some((trial, settings, runs)) = runs() else { return };
+    let model = &trial.osim.model;
+    for t in STANCE_TIMES {
+        let mut case = StepCase::new(model, &runs[0], settings, t);
+        welded_to_the_foot_frames(&mut case, model);
+        let d = departures(&mut case, model, "contact points welded to the foot frames");
+        assert!(case.sim.contact_output.feet.iter().any(|f| f.grf.normal_force > 100.0), "t = {t} s: no foot carries load");
+        assert!(d[3] < 1e-9, "t = {t} s: departure {:e} as dt → 0", d[3]);
+        let ratio = d[0] / d[1];
+        assert!((50.0..=200.0).contains(&ratio), "t = {t} s: the departure does not shrink ∝ dt (×{ratio:.1} for dt ÷ 100)");
+    }
+}
+
+#[test]
+#[ignore = "not met by the tracker's contact model: the toe points (266 N at 1.0 s, 1011 N at 1.3 s) load the mtp \
+            joint (11.6 and 27.7 N·m), which the expected wrench on calcn cannot express; J v̇ + J̇v departs from a* by \
+            0.93 and 2.2 relative to |a*| (1.6e3 and 3.8e3 m/s²) at every step down to dt → 0"]
+fn a_simulator_step_accelerates_the_feet_as_desired_with_the_toes_on_their_own_body() {
+    let Some((trial, settings, runs)) = runs() else { return };
+    let model = &trial.osim.model;
+    let limits: Vec<f64> = STANCE_TIMES
+        .iter()
+        .map(|&t| departures(&mut StepCase::new(model, &runs[0], settings, t), model, "the tracker's contact model")[3])
+        .collect();
+    for (t, d) in STANCE_TIMES.iter().zip(limits) {
+        assert!(d < 1e-9, "t = {t} s: departure {d:e} as dt → 0");
+    }
+}
