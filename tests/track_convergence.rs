@@ -90,7 +90,15 @@ fn print_study(runs: &[TrackingResult], d: &[[f64; 3]], p: &[[f64; 3]], e: &[f64
     }
     println!("  error at dt (Richardson) {:>8.5} {:>20.5} {:>20.5}", e[0], e[1], e[2]);
     for r in runs {
-        println!("  substeps {}: simulation {:.3} s", r.metrics["settings"]["substeps"], r.wall_time.simulate);
+        let m = |key: &str| ["calcn_r", "calcn_l"].map(|f| format!("{:.2}", foot_metric(r, key, f))).join(" / ");
+        println!(
+            "  substeps {}: simulation {:.3} s; right / left foot tracking RMS {} mm, GRF error RMS {} % BW, sliding {} mm",
+            r.metrics["settings"]["substeps"],
+            r.wall_time.simulate,
+            m("foot_position_rms_mm"),
+            m("grf_force_rms_percent_bw"),
+            m("sliding_max_mm")
+        );
     }
 }
 
