@@ -25,6 +25,8 @@
 //!
 //! `cargo test --release --test track_convergence -- --nocapture` prints the table.
 
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x <= bound)` also fails on NaN
+
 #[path = "track_support/mod.rs"]
 mod track_support;
 
@@ -173,7 +175,7 @@ fn welded_to_the_foot_frames(case: &mut StepCase, model: &osc::core::Model) {
     use osc::contact::{ContactModel, FootSpec, PointSpec};
     osc::core::forward_kinematics(model, &mut case.data, &case.q).unwrap();
     let contact = &case.sim.contact;
-    let mut builder = ContactModel::builder().law(contact.law().clone()).ground(contact.ground().clone());
+    let mut builder = ContactModel::builder().law(contact.law().clone()).ground(*contact.ground());
     for foot in contact.feet() {
         let x = osc::core::get_frame_placement(model, &case.data, foot.frame).unwrap();
         let points = contact.points()[foot.points.clone()]

@@ -19,6 +19,8 @@
 //! else is the first pass's settings. Release runs take ~0.6 s a pass:
 //! `cargo test --release --test track_self_consistency -- --nocapture --include-ignored`.
 
+#![allow(clippy::neg_cmp_op_on_partial_ord)] // `!(x <= bound)` also fails on NaN
+
 #[path = "track_support/mod.rs"]
 mod track_support;
 
