@@ -7,12 +7,13 @@
 //!    step, are the same in every run). From the RMS differences between successive runs
 //!    `d(h) = ‖x_h − x_{h/2}‖` over the analysed samples: the observed order
 //!    `p = log2(d(dt) / d(dt/2))` and the error at the default step, `d(dt) / (1 − 2^−p)`
-//!    (Richardson), for the joint angles (deg), the foot positions (mm) and the GRF (N).
+//!    (Richardson), for the joint angles (deg), the foot positions (mm) and orientations (deg)
+//!    and the GRF (N).
 //!    Asserted: p within 1 ± 0.25 (a linearly implicit Euler step is first order) and the
 //!    default step's error at most a tenth of the issue's tracking thresholds (joint angles
-//!    3° → 0.3°, feet 2 mm → 0.2 mm, GRF 2 % BW → 0.2 % BW). The joint angles and feet
-//!    converge at first order and the joint angles' error is within its bound; the GRF's
-//!    order and the feet's and GRF's errors are not (ignored tests, with the figures).
+//!    3° → 0.3°, feet 2 mm → 0.2 mm and 1° → 0.1°, GRF 2 % BW → 0.2 % BW). The joint angles
+//!    and feet converge at first order and the joint angles' error is within its bound; the
+//!    GRF's order and the feet's and GRF's errors are not (ignored tests, with the figures).
 //! 2. With the simulated contact wrench equal to the expected one, the closed-loop foot
 //!    acceleration `J v̇ + J̇ v` of a simulator step equals the controller's `a*`
 //!    (`tests/control_osc.rs` checks the controller alone, with `forward_dynamics`). The step
@@ -53,44 +54,49 @@ fn runs() -> Option<&'static (Subject01, TrackSettings, Vec<TrackingResult>)> {
     .as_ref()
 }
 
+/// The quantities compared, in the order of [`differences`].
+const QUANTITIES: [&str; NQ] = ["joint angles [deg]", "foot positions [mm]", "foot orientations [deg]", "GRF [N]"];
+const NQ: usize = 4;
+
 /// RMS differences between two runs over the analysed samples: joint angles (rotational
-/// coordinates, deg), foot frame positions (mm), foot GRF forces (N).
-fn differences(a: &TrackingResult, b: &TrackingResult) -> [f64; 3] {
+/// coordinates, deg), foot frame positions (mm) and orientations (deg), foot GRF forces (N).
+fn differences(a: &TrackingResult, b: &TrackingResult) -> [f64; NQ] {
     let pairs = matched_samples(a, b);
     let rot: Vec<usize> = (0..a.coordinate_names.len()).filter(|&c| a.rotational[c]).collect();
     let angles = rms(pairs.iter().flat_map(|&(i, j)| rot.iter().map(move |&c| (a.q[i][c] - b.q[j][c]).to_degrees())));
-    let feet = rms(pairs.iter().flat_map(|&(i, j)| a.feet.iter().zip(&b.feet).map(move |(fa, fb)| (fa.simulated[i].trans - fb.simulated[j].trans).norm() * 1e3)));
-    let grf = rms(pairs.iter().flat_map(|&(i, j)| a.feet.iter().zip(&b.feet).map(move |(fa, fb)| (fa.grf_simulated[i].force - fb.grf_simulated[j].force).norm())));
-    [angles, feet, grf]
+    let feet = |f: &dyn Fn(&osc::control::FootSeries, &osc::control::FootSeries, usize, usize) -> f64| {
+        rms(pairs.iter().flat_map(|&(i, j)| a.feet.iter().zip(&b.feet).map(move |(fa, fb)| f(fa, fb, i, j))))
+    };
+    let position = feet(&|fa, fb, i, j| (fa.simulated[i].trans - fb.simulated[j].trans).norm() * 1e3);
+    let orientation =
+        feet(&|fa, fb, i, j| osc::core::spatial::log3(&(fa.simulated[i].rot * fb.simulated[j].rot.transpose())).norm().to_degrees());
+    let grf = feet(&|fa, fb, i, j| (fa.grf_simulated[i].force - fb.grf_simulated[j].force).norm());
+    [angles, position, orientation, grf]
 }
-
-const QUANTITIES: [&str; 3] = ["joint angles [deg]", "foot positions [mm]", "GRF [N]"];
 
 /// `(d, p, e)`: successive differences per quantity, the observed orders from each triple and
 /// the Richardson error estimate at the default step (from the order of the coarsest triple).
-fn study(runs: &[TrackingResult]) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, [f64; 3]) {
-    let d: Vec<[f64; 3]> = runs.windows(2).map(|w| differences(&w[0], &w[1])).collect();
-    let p: Vec<[f64; 3]> = d.windows(2).map(|w| [0, 1, 2].map(|q| (w[0][q] / w[1][q]).log2())).collect();
-    let e = [0, 1, 2].map(|q| d[0][q] / (1.0 - 2f64.powf(-p[0][q])));
+fn study(runs: &[TrackingResult]) -> (Vec<[f64; NQ]>, Vec<[f64; NQ]>, [f64; NQ]) {
+    let d: Vec<[f64; NQ]> = runs.windows(2).map(|w| differences(&w[0], &w[1])).collect();
+    let p: Vec<[f64; NQ]> = d.windows(2).map(|w| std::array::from_fn(|q| (w[0][q] / w[1][q]).log2())).collect();
+    let e = std::array::from_fn(|q| d[0][q] / (1.0 - 2f64.powf(-p[0][q])));
     static PRINTED: std::sync::Once = std::sync::Once::new();
     PRINTED.call_once(|| print_study(runs, &d, &p, &e));
     (d, p, e)
 }
 
-fn print_study(runs: &[TrackingResult], d: &[[f64; 3]], p: &[[f64; 3]], e: &[f64; 3]) {
+fn print_study(runs: &[TrackingResult], d: &[[f64; NQ]], p: &[[f64; NQ]], e: &[f64; NQ]) {
     let dt = runs[0].metrics["settings"]["dt_s"].as_f64().unwrap();
+    let row = |label: String, x: &[f64; NQ]| println!("  {label:<26}{}", x.map(|v| format!("{v:>24.5}")).concat());
     println!("step-halving study, subject01 right stride, default dt = {:.3} ms", dt * 1e3);
-    println!("  {:<12} {:>20} {:>20} {:>20}", "steps", QUANTITIES[0], QUANTITIES[1], QUANTITIES[2]);
+    println!("  {:<26}{}", "", QUANTITIES.map(|q| format!("{q:>24}")).concat());
     for (k, dk) in d.iter().enumerate() {
-        println!(
-            "  ‖x(dt/{}) − x(dt/{})‖ {:>14.5} {:>20.5} {:>20.5}",
-            SUBSTEPS[k], SUBSTEPS[k + 1], dk[0], dk[1], dk[2]
-        );
+        row(format!("‖x(dt/{}) − x(dt/{})‖", SUBSTEPS[k], SUBSTEPS[k + 1]), dk);
     }
     for (k, pk) in p.iter().enumerate() {
-        println!("  order from dt/{}…dt/{} {:>10.3} {:>20.3} {:>20.3}", SUBSTEPS[k], SUBSTEPS[k + 2], pk[0], pk[1], pk[2]);
+        row(format!("order from dt/{}…dt/{}", SUBSTEPS[k], SUBSTEPS[k + 2]), pk);
     }
-    println!("  error at dt (Richardson) {:>8.5} {:>20.5} {:>20.5}", e[0], e[1], e[2]);
+    row("error at dt (Richardson)".into(), e);
     for r in runs {
         let m = |key: &str| ["calcn_r", "calcn_l"].map(|f| format!("{:.2}", foot_metric(r, key, f))).join(" / ");
         println!(
@@ -114,11 +120,12 @@ fn assert_first_order(which: &[usize]) {
 }
 
 /// Asserts the Richardson error at the default step within a tenth of the issue's threshold
-/// (joint angles 3° → 0.3°, feet 2 mm → 0.2 mm, GRF 2 % BW → 0.2 % BW) for the quantities `which`.
+/// (joint angles 3° → 0.3°, feet 2 mm → 0.2 mm and 1° → 0.1°, GRF 2 % BW → 0.2 % BW) for the
+/// quantities `which`.
 fn assert_default_step_error(which: &[usize]) {
     let Some((_, _, runs)) = runs() else { return };
     let (_, _, e) = study(runs);
-    let bounds = [0.3, 0.2, 0.002 * runs[0].body_mass * 9.80665];
+    let bounds = [0.3, 0.2, 0.1, 0.002 * runs[0].body_mass * 9.80665];
     let bad: Vec<String> =
         which.iter().filter(|&&q| !(e[q] <= bounds[q])).map(|&q| format!("{}: {:.4} > {:.4}", QUANTITIES[q], e[q], bounds[q])).collect();
     assert!(bad.is_empty(), "error at the default step above a tenth of the threshold: {}", bad.join(", "));
@@ -126,14 +133,14 @@ fn assert_default_step_error(which: &[usize]) {
 
 #[test]
 fn joint_angles_and_feet_converge_at_first_order() {
-    assert_first_order(&[0, 1]);
+    assert_first_order(&[0, 1, 2]);
 }
 
 #[test]
 #[ignore = "not met: the GRF's observed order is 0.57 from dt, dt/2, dt/4 (RMS differences 27.2, 18.4 N) and 0.86 \
             from dt/2…dt/8 (10.1 N): not yet asymptotic at the default step (heel strikes and the exponential law)"]
 fn the_grf_converges_at_first_order() {
-    assert_first_order(&[2]);
+    assert_first_order(&[3]);
 }
 
 #[test]
@@ -142,10 +149,11 @@ fn the_default_step_joint_angle_error_is_a_tenth_of_the_threshold() {
 }
 
 #[test]
-#[ignore = "not met: at dt = 1/600 s the foot position error is 1.05 mm (bound 0.2 mm; half the 2 mm tracking \
-            threshold) and the GRF error 84 N = 11.8 % BW (bound 1.4 N = 0.2 % BW); the joint angle error is 0.13° (bound 0.3°)"]
+#[ignore = "not met: at dt = 1/600 s the foot position error is 1.05 mm (bound 0.2 mm; about half the 2 mm tracking \
+            threshold), the foot orientation error 0.37° (bound 0.1°) and the GRF error 84 N = 11.8 % BW (bound 1.4 N = \
+            0.2 % BW); the joint angle error is 0.13° (bound 0.3°)"]
 fn the_default_step_foot_and_grf_errors_are_a_tenth_of_the_thresholds() {
-    assert_default_step_error(&[1, 2]);
+    assert_default_step_error(&[1, 2, 3]);
 }
 
 /// `‖J v̇ + J̇ v − a*‖∞ / ‖a*‖∞` of one simulator step of `dt` at the case's state, with the
