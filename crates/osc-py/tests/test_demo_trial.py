@@ -95,3 +95,36 @@ def test_osc_gait_track_on_subject01_reports_the_trackers_metrics(tmp_path: Path
         assert cli_metrics[key] == direct[key], key
     for name in ["report.md", "fig1_stick_figures.png", "fig2_joint_angles.png", "fig3_joint_torques.png"]:
         assert (out / name).is_file(), name
+
+
+def test_osc_gait_track_on_the_trial_files_with_the_builtin_model_is_the_demo(
+    trial: osc.DemoTrial, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Another trial needs only its files: the built-in trial's files through the command line
+    give the same metrics as the in-memory demo trial."""
+    files = REPO / "data" / "walking_trial"
+    out = tmp_path / "walk"
+    t0, t1 = trial.time_range
+    status = cli.main(["track", "--model", "builtin", "--motion", str(files / "walk_ik.mot"), "--loads", str(files / "walk_grf.xml"),
+                       "--belt-speed", "-1.1", "--ground-height", "0", "--time", str(t0), str(t1), "--out", str(out)])  # fmt: skip
+    capsys.readouterr()
+    assert status == 0
+    from_files = json.loads((out / "metrics.json").read_text())
+    direct = osc.track(trial.model, trial.motion, trial.external_loads, settings=trial.settings, time_range=trial.time_range).metrics
+    for key in ["foot_position_rms_mm", "grf_force_rms_percent_bw", "joint_angle_rms_deg", "residual_force_rms_n", "time_range_s"]:
+        assert from_files[key] == direct[key], key
+
+
+@pytest.mark.parametrize(("spec", "fragment"), [("builtin:tall", "expected builtin or builtin:HEIGHT,MASS"),
+                                                ("builtin:9,75", "height")])  # fmt: skip
+def test_bad_builtin_model_specs_are_one_line_errors(spec: str, fragment: str, capsys: pytest.CaptureFixture[str]) -> None:
+    status = cli.main(["info", spec])
+    err = capsys.readouterr().err
+    assert status != 0 and "Traceback" not in err and len(err.splitlines()) == 1
+    assert fragment in err
+
+
+def test_osc_gait_info_on_the_builtin_model(capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["info", "builtin"]) == 0
+    out = capsys.readouterr().out
+    assert "human_lower_body" in out and "knee_angle_r" in out

@@ -16,6 +16,7 @@ import numpy as np
 
 from . import _osc
 from ._checklist import fmt, number, summary_rows
+from ._errors import InputError
 from ._progress import Progress
 from ._results import TRUTH_FILE
 from .io import ExternalLoads, Table, read_external_loads, read_storage, write_storage
@@ -46,9 +47,36 @@ def warn(text: str) -> None:
 # --- inputs -----------------------------------------------------------------------------------
 
 
+BUILTIN = "builtin"
+
+
+def builtin_size(path: str) -> tuple[float, float] | None:
+    """(height, mass) if ``path`` names the built-in model: ``builtin`` (1.75 m, 75 kg) or
+    ``builtin:HEIGHT,MASS``; None for a file."""
+    if path != BUILTIN and not path.startswith(BUILTIN + ":"):
+        return None
+    if path == BUILTIN:
+        return (1.75, 75.0)
+    parts = path[len(BUILTIN) + 1 :].split(",")
+    try:
+        height, mass = (float(x) for x in parts)
+    except ValueError:
+        raise CliError(f"--model {path}: expected builtin or builtin:HEIGHT,MASS (m, kg), e.g. builtin:1.80,80") from None
+    return (height, mass)
+
+
 def load_model(path: str, locks: list[Lock]) -> _osc.Model:
     """The .osim model with ``locks`` welded; lock values are in the motion file's units (degrees
-    for rotational coordinates, metres otherwise) and converted to the model's (rad, m)."""
+    for rotational coordinates, metres otherwise) and converted to the model's (rad, m). ``builtin``
+    or ``builtin:HEIGHT,MASS`` is the built-in 20-dof model instead."""
+    size = builtin_size(path)
+    if size is not None:
+        if locks:
+            raise CliError("--lock: the built-in model has no coordinates to lock (it is the 20-dof model already)")
+        try:
+            return _osc.Model.human_lower_body(*size)
+        except InputError as e:
+            raise CliError(f"--model {path}: {e}") from None
     names = [name for name, _ in locks]
     twice = sorted({n for n in names if names.count(n) > 1})
     if twice:
@@ -182,6 +210,11 @@ def _tracker() -> Any:
 
 def settings_from(args: argparse.Namespace) -> dict[str, Any]:
     settings: dict[str, Any] = {}
+    size = builtin_size(args.model)
+    if args.sole_depth is not None:
+        settings["sole_depth"] = args.sole_depth
+    elif size is not None:  # the built-in model's soles are where its default contact points go
+        settings["sole_depth"] = _osc.Model.human_lower_body_sole_depth(size[0])
     if args.belt_speed is not None:
         settings["belt_velocity"] = [args.belt_speed, 0.0, 0.0]
     for key, value in (("ground_height", args.ground_height), ("sample_rate", args.sample_rate),

@@ -50,9 +50,10 @@ def parse_lock(text: str) -> Lock:
 
 def _add_model(p: argparse.ArgumentParser, positional: bool = False) -> None:
     if positional:
-        p.add_argument("model", metavar="MODEL", help="the OpenSim model (.osim)")
+        p.add_argument("model", metavar="MODEL", help="the OpenSim model (.osim), or builtin[:HEIGHT,MASS] for the built-in one")
     else:
-        p.add_argument("--model", required=True, metavar="M.osim", help="the OpenSim model (.osim)")
+        p.add_argument("--model", required=True, metavar="M.osim",
+                       help="the OpenSim model (.osim), or builtin[:HEIGHT,MASS] for the built-in 20-dof model (default 1.75 m, 75 kg)")  # fmt: skip
     p.add_argument(
         "--lock", action="append", default=[], type=parse_lock, metavar="NAME[=VALUE]",
         help="weld a coordinate, at VALUE (degrees for rotational coordinates, metres otherwise) or at its "
@@ -96,6 +97,8 @@ def _build() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser
     p.add_argument("--lowpass", type=float, metavar="HZ", help="low-pass cutoff of the measured coordinates (default: the tracker's)")
     p.add_argument("--ground-height", type=float, metavar="Y", help="height of the ground plane (m; default: the tracker's)")
     p.add_argument("--law", choices=("anderson", "gerritsen", "hunt_crossley"), help="contact law (default: the tracker's)")
+    p.add_argument("--sole-depth", type=float, metavar="D",
+                   help="the soles below the calcn origin (m; default: the built-in model's own, else the tracker's 0.055)")  # fmt: skip
     p.add_argument("--title", help="the report's title")
     p.add_argument("--out", required=True, metavar="DIR", help="folder for the results and the report (created)")
     _add_common(p)
