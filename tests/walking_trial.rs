@@ -118,3 +118,37 @@ fn the_demo_trial_tracks_through_and_is_compared_with_the_truth() {
     let (measured, _) = c.coordinate("knee_angle_r").unwrap();
     assert!((measured - 3.0).abs() < 1.5, "knee_angle_r measured − truth RMS {measured:.2}°");
 }
+
+/// Issue 5's known answer on a whole walking stride: on the trial without offsets and noise,
+/// unfiltered, the optimal feet should be the true feet (whose contact forces the GRF are).
+#[test]
+#[ignore = "not met: on the ideal trial (measured feet 0.18 mm RMS from the truth) the optimal feet are 6.1 / 5.2 mm RMS (max 19 / 16 mm) from the true ones, 353 / 410 of the stride's samples unconverged; the contact state the solver carries is not the one that made the forces (fresh at its start), and its pose velocities are its own"]
+fn the_optimal_feet_of_the_ideal_trial_are_the_true_feet() {
+    use osc::control::TrackSettings;
+    use osc::core::spatial::Vector3;
+    let s = WalkingTrialSettings {
+        biases: vec![],
+        angle_noise_deg: 0.0,
+        translation_noise: 0.0,
+        force_noise: 0.0,
+        cop_noise: 0.0,
+        moment_noise: 0.0,
+        ..Default::default()
+    };
+    let trial = generate_walking_trial(&s).unwrap();
+    let sole = osc::io::HumanLowerBody::new(s.height, s.mass).unwrap().sole_depth();
+    let settings = TrackSettings::builder()
+        .belt_velocity(Vector3::new(-s.pattern.belt_speed, 0.0, 0.0))
+        .sole_depth(sole)
+        .ground_height(Some(0.0))
+        .lowpass_hz(None)
+        .build()
+        .unwrap();
+    let r = track(&trial.model, &trial.motion, &trial.loads, &settings, Some(trial.time_range)).unwrap();
+    let deviation = &r.metrics["deviation_from_measured_rms_mm"];
+    println!("optimal − measured feet RMS {deviation}, unconverged {:?}", r.optimal_feet_unconverged);
+    for foot in ["calcn_r", "calcn_l"] {
+        let d = deviation[foot].as_f64().unwrap();
+        assert!(d <= 0.5, "{foot}: the optimal feet are {d:.2} mm RMS from the measured (true) ones");
+    }
+}
