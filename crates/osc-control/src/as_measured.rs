@@ -1,5 +1,5 @@
 //! A tracking result's simulated motion and ground reactions as "measured" data, in the form
-//! [`crate::track`] reads: an OpenSim motion of the coordinates and ExternalLoads with their data
+//! [`crate::track()`] reads: an OpenSim motion of the coordinates and ExternalLoads with their data
 //! table. Tracking them again is the self-consistency check of `tests/track_self_consistency.rs`
 //! (data the model itself produced should be reproduced), and a way to feed a simulation to any
 //! tool that reads OpenSim files.

@@ -3,7 +3,7 @@
 //! The tracking controller of Thelen & Anderson (METHOD §3–4): the feet follow their target
 //! trajectories by operational space control, the measured joint angles are tracked by torques
 //! projected into the dynamically consistent null space, and the generalized forces of the root
-//! (pelvis) dofs are the residuals. [`track`] runs the whole pipeline on a measured trial
+//! (pelvis) dofs are the residuals. [`track()`] runs the whole pipeline on a measured trial
 //! (filter → measured feet → optimal feet → forward simulation with the contact model in the
 //! loop → metrics, [`TrackingResult`] and its files); [`walking_trial`] is the built-in trial
 //! with a known truth that the demo tracks.

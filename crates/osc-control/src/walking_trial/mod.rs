@@ -1,5 +1,5 @@
 //! The built-in walking trial: a treadmill stride of the built-in model
-//! ([`osc_io::human_lower_body`]) made by the project, so that the tracker can be shown working
+//! ([`osc_io::human_lower_body()`]) made by the project, so that the tracker can be shown working
 //! with no data and against a known truth.
 //!
 //! How it is made ([`generate_walking_trial`]):
