@@ -543,6 +543,8 @@ def demo_trial() -> DemoTrial:
         trial = osc_gait.demo_trial()
         result = osc_gait.track(trial.model, trial.motion, trial.external_loads,
                                 settings=trial.settings, time_range=trial.time_range)
+    """
+
 _LawName: TypeAlias = Literal["gerritsen", "anderson", "hunt_crossley"]
 """The contact laws of osc-contact, each with its published defaults:
 
