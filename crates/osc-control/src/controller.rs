@@ -41,6 +41,9 @@ pub struct OscController {
     pub tau_null: DVector<f64>,
     /// `[nv]` the total `τ`; its root-joint entries are the residuals.
     pub tau: DVector<f64>,
+    /// `[nv]` the joint gains per dof (`joint_kp`/`joint_kv`, or a coordinate's own).
+    joint_kp: DVector<f64>,
+    joint_kv: DVector<f64>,
     dq: DVector<f64>,
     scratch: DVector<f64>,
     residual_dofs: std::ops::Range<usize>,
@@ -53,6 +56,20 @@ impl OscController {
         task.form_null_projector = false;
         let (m, nv) = (task.dim(), model.nv());
         let root = if model.njoints() > 1 { model.joint(1) } else { model.joint(0) };
+        let mut joint_kp = DVector::from_element(nv, settings.joint_kp);
+        let mut joint_kv = DVector::from_element(nv, settings.joint_kv);
+        for g in &settings.coordinate_gains {
+            let k = model.dof_names().iter().position(|n| *n == g.coordinate).ok_or_else(|| {
+                ControlError::BadInput(format!("coordinate gains: the model '{}' has no coordinate {}", model.name(), g.coordinate))
+            })?;
+            for (name, value) in [("coordinate kp", g.kp), ("coordinate kv", g.kv)] {
+                if !(value.is_finite() && value >= 0.0) {
+                    return Err(ControlError::InvalidSetting { name, value, reason: "must be finite and ≥ 0" });
+                }
+            }
+            joint_kp[k] = g.kp;
+            joint_kv[k] = g.kv;
+        }
         Ok(Self {
             settings,
             task,
@@ -62,6 +79,8 @@ impl OscController {
             tau_joint: DVector::zeros(nv),
             tau_null: DVector::zeros(nv),
             tau: DVector::zeros(nv),
+            joint_kp,
+            joint_kv,
             dq: DVector::zeros(nv),
             scratch: DVector::zeros(nv),
             residual_dofs: root.idx_v..root.idx_v + root.nv,
@@ -70,6 +89,11 @@ impl OscController {
 
     pub fn settings(&self) -> &ControllerSettings {
         &self.settings
+    }
+
+    /// The joint gains per dof `(Kp, Kv)`: the common ones with the coordinate overrides.
+    pub fn joint_gains(&self) -> (&[f64], &[f64]) {
+        (self.joint_kp.as_slice(), self.joint_kv.as_slice())
     }
 
     /// The task space of the last `compute` (J, J̇v, Λ, J̄ᵀ).
@@ -156,16 +180,16 @@ impl OscController {
         }
         // Joint tracking, then its null-space projection.
         difference(model, q, q_ref, self.dq.as_mut_slice())?;
-        let (jkp, jkv) = (self.settings.joint_kp, self.settings.joint_kv);
+        let (jkp, jkv) = (&self.joint_kp, &self.joint_kv);
         match self.settings.joint_tracking {
             JointTracking::Pd => {
                 for k in 0..nv {
-                    self.tau_joint[k] = jkp * self.dq[k] + jkv * (v_ref[k] - v[k]);
+                    self.tau_joint[k] = jkp[k] * self.dq[k] + jkv[k] * (v_ref[k] - v[k]);
                 }
             }
             JointTracking::Decoupled => {
                 for k in 0..nv {
-                    self.scratch[k] = a_ref[k] + jkp * self.dq[k] + jkv * (v_ref[k] - v[k]);
+                    self.scratch[k] = a_ref[k] + jkp[k] * self.dq[k] + jkv[k] * (v_ref[k] - v[k]);
                 }
                 self.tau_joint.gemv(1.0, &data.mass_matrix, &self.scratch, 0.0);
             }
@@ -175,5 +199,51 @@ impl OscController {
             self.tau[k] = self.tau_task[k] + self.tau_null[k];
         }
         Ok(&self.tau)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::settings::CoordinateGains;
+    use osc_core::spatial::{Inertia, Matrix3, Se3, Vector3};
+    use osc_core::{JointKind, ModelBuilder};
+
+    /// A prismatic slider carrying a two-link planar arm with a frame at its tip.
+    fn arm() -> (Model, FrameId) {
+        let mut b = ModelBuilder::new("arm");
+        let i = Inertia::from_com(1.0, Vector3::new(0.1, 0.0, 0.0), Matrix3::from_diagonal_element(1e-2));
+        let z = Vector3::z();
+        let s = b.add_joint(ModelBuilder::WORLD, "slide", JointKind::Prismatic { axis: Vector3::x() }, Se3::identity(), i).unwrap();
+        let l1 = b.add_joint(s, "shoulder", JointKind::Revolute { axis: z }, Se3::identity(), i).unwrap();
+        let l2 = b.add_joint(l1, "elbow", JointKind::Revolute { axis: z }, Se3::from_translation(Vector3::new(0.2, 0.0, 0.0)), i).unwrap();
+        b.add_frame("tip", l2, Se3::from_translation(Vector3::new(0.2, 0.0, 0.0))).unwrap();
+        let model = b.build().unwrap();
+        let tip = model.frame_id("tip").unwrap();
+        (model, tip)
+    }
+
+    #[test]
+    fn coordinate_gains_override_the_common_ones_and_unknown_names_are_refused() {
+        let (model, tip) = arm();
+        let s = ControllerSettings::builder().joint_gains(400.0, None).coordinate_gains("elbow", 1e4, None).build().unwrap();
+        let c = OscController::new(&model, &[tip], s).unwrap();
+        let k = model.dof_index("elbow").unwrap();
+        let (kp, kv) = c.joint_gains();
+        for j in 0..model.nv() {
+            let (p, v) = if j == k { (1e4, 200.0) } else { (400.0, 40.0) };
+            assert!((kp[j] - p).abs() < 1e-12 && (kv[j] - v).abs() < 1e-12, "dof {j}: {} {}", kp[j], kv[j]);
+        }
+        let s = ControllerSettings::builder().coordinate_gains("wrist", 1.0, None).build().unwrap();
+        assert!(matches!(OscController::new(&model, &[tip], s), Err(ControlError::BadInput(m)) if m.contains("wrist")));
+        assert!(matches!(
+            ControllerSettings::builder().coordinate_gains("elbow", -1.0, None).build(),
+            Err(ControlError::InvalidSetting { name: "coordinate kp", .. })
+        ));
+        let s = ControllerSettings {
+            coordinate_gains: vec![CoordinateGains { coordinate: "elbow".into(), kp: 1.0, kv: f64::NAN }],
+            ..ControllerSettings::default()
+        };
+        assert!(matches!(OscController::new(&model, &[tip], s), Err(ControlError::InvalidSetting { name: "coordinate kv", .. })));
     }
 }

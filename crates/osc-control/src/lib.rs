@@ -20,8 +20,8 @@ pub mod write_result;
 
 pub use controller::{FootTarget, OscController};
 pub use error::ControlError;
-pub use settings::{ControllerSettings, ControllerSettingsBuilder, JointTracking};
-pub use simulation::{SimulationSettings, Simulator, StepReference};
+pub use settings::{ControllerSettings, ControllerSettingsBuilder, CoordinateGains, JointTracking};
+pub use simulation::{ExpectedWrench, SimulationSettings, Simulator, StepReference};
 pub use track::track;
 pub use track_settings::{TrackSettings, TrackSettingsBuilder};
 pub use tracking_result::{FootSeries, PointSample, TrackingResult, WallTime};

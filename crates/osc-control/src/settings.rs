@@ -12,6 +12,17 @@ pub enum JointTracking {
     Decoupled,
 }
 
+/// One coordinate's own joint-tracking gains, in place of [`ControllerSettings::joint_kp`] and
+/// [`ControllerSettings::joint_kv`] (same units: N·m/rad and N·m·s/rad, or N/m and N·s/m, for
+/// the PD; s⁻² and s⁻¹ for the decoupled variant).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoordinateGains {
+    /// A dof name of the model (an OpenSim coordinate); resolved by [`crate::OscController::new`].
+    pub coordinate: String,
+    pub kp: f64,
+    pub kv: f64,
+}
+
 /// Controller gains. Defaults: foot `Kp = 400 s⁻²` (a 20 rad/s, critically damped task-space
 /// loop), `Kv = 2√Kp`; joints `Kp = 400 s⁻²`, `Kv = 2√Kp`, decoupled tracking off (paper's PD, whose
 /// gains are then N·m/rad and N·m·s/rad); no task-space damping.
@@ -24,12 +35,15 @@ pub struct ControllerSettings {
     pub joint_tracking: JointTracking,
     /// Added to the diagonal of `J M⁻¹ Jᵀ` before inversion (0: exact); see `TaskSpace::damping`.
     pub task_damping: f64,
+    /// Per-coordinate joint gains overriding `joint_kp`/`joint_kv` (default: none; a coordinate
+    /// named twice takes its last entry).
+    pub coordinate_gains: Vec<CoordinateGains>,
 }
 
 impl Default for ControllerSettings {
     fn default() -> Self {
         let kp: f64 = 400.0;
-        Self { foot_kp: kp, foot_kv: 2.0 * kp.sqrt(), joint_kp: kp, joint_kv: 2.0 * kp.sqrt(), joint_tracking: JointTracking::Pd, task_damping: 0.0 }
+        Self { foot_kp: kp, foot_kv: 2.0 * kp.sqrt(), joint_kp: kp, joint_kv: 2.0 * kp.sqrt(), joint_tracking: JointTracking::Pd, task_damping: 0.0, coordinate_gains: Vec::new() }
     }
 }
 
@@ -65,6 +79,13 @@ impl ControllerSettingsBuilder {
         self
     }
 
+    /// Joint gains of one coordinate (`kv` unset: `2√kp`), overriding the common ones.
+    pub fn coordinate_gains(mut self, coordinate: &str, kp: f64, kv: Option<f64>) -> Self {
+        let kv = kv.unwrap_or_else(|| 2.0 * kp.max(0.0).sqrt());
+        self.s.coordinate_gains.push(CoordinateGains { coordinate: coordinate.to_string(), kp, kv });
+        self
+    }
+
     pub fn joint_tracking(mut self, t: JointTracking) -> Self {
         self.s.joint_tracking = t;
         self
@@ -94,6 +115,10 @@ impl ControllerSettingsBuilder {
         }
         check("foot_kv", self.s.foot_kv)?;
         check("joint_kv", self.s.joint_kv)?;
+        for g in &self.s.coordinate_gains {
+            check("coordinate kp", g.kp)?;
+            check("coordinate kv", g.kv)?;
+        }
         Ok(self.s)
     }
 }

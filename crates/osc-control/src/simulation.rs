@@ -17,8 +17,11 @@
 //! - foot task feedback: `∂τ/∂q ≈ −Kp Jᵀ Λ J`, `∂τ/∂v ≈ −Kv Jᵀ Λ J`;
 //! - joint tracking in the null space: `−Kp N`, `−Kv N` (PD) or `−Kp N M`, `−Kv N M` (decoupled,
 //!   `N M = M − Jᵀ Λ J`).
-//! Terms left explicit (Coriolis, `∂Λ/∂q`, `J̇ v`) are smooth and slow. The contact state
-//! (Anderson set points) advances once per step after the evaluation at its start. The matrix is
+//!
+//! Terms left explicit (Coriolis, `∂Λ/∂q`, `J̇ v`) are smooth and slow. Under
+//! [`ExpectedWrench::Model`] the controller cancels the contact's generalized forces, taken at
+//! the step's end like the feedback: the contact terms then cancel from the matrix. The contact
+//! state (Anderson set points) advances once per step after the evaluation at its start. The matrix is
 //! factorised by a dense LU (it is not symmetric); the cost is a few microseconds at nv = 20.
 //! The step-halving study in `tests/track_convergence.rs` measures the order and the error at
 //! the default step; `benches/tracking.rs` the cost.
@@ -30,7 +33,30 @@ use crate::settings::JointTracking;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector6};
 use osc_contact::{ContactModel, ContactOutput, ContactState};
 use osc_core::spatial::{skew, Force};
-use osc_core::{get_frame_placement, integrate, Data, Model};
+use osc_core::{get_frame_placement, integrate, Data, FrameId, Model};
+
+/// Dofs that move a contact body but no foot frame (gait2392: the MTP joints), ascending.
+pub fn distal_dofs(model: &Model, contact: &ContactModel, frames: &[FrameId]) -> Vec<usize> {
+    let nv = model.nv();
+    let mark = |j: usize, on: &mut Vec<bool>| {
+        let jm = model.joint(j);
+        if jm.nv > 0 {
+            let last = jm.idx_v + jm.nv - 1;
+            on[jm.idx_v..=last].iter_mut().for_each(|x| *x = true);
+            model.dof_ancestors(last).iter().for_each(|&k| on[k] = true);
+        }
+    };
+    let (mut supporting, mut moving) = (vec![false; nv], vec![false; nv]);
+    for f in frames {
+        if let Ok(frame) = model.frame(*f) {
+            mark(frame.joint, &mut supporting);
+        }
+    }
+    for p in contact.points() {
+        mark(p.joint, &mut moving);
+    }
+    (0..nv).filter(|&k| moving[k] && !supporting[k]).collect()
+}
 
 /// Limits beyond which a run is declared diverged, and the step size.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,6 +114,29 @@ pub struct Simulator {
     ks: Vec<Vector6<f64>>,
     task_rate: Vec<f64>,
     joint_rate: Vec<f64>,
+    /// Dofs that move a contact body but no foot frame (the toes' MTP joints).
+    distal_dofs: Vec<usize>,
+    expected_wrench: ExpectedWrench,
+    /// `[nfeet]` zero wrenches (the controller's `ŵ` under [`ExpectedWrench::Model`]).
+    no_wrench: Vec<Force>,
+}
+
+/// What the controller takes as the ground's action on the feet (METHOD §3's `ŵ`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ExpectedWrench {
+    /// The measured ground wrench on each foot frame (paper eq 8, METHOD §3), from the step's
+    /// reference; the contact model's generalized forces on the *distal* dofs (those that move a
+    /// contact body but no foot frame: gait2392's MTP joints) are compensated from the model,
+    /// because a wrench on the foot frame cannot say how much of it the toes carry. Without that
+    /// the toes' contact moment on the MTP joint acts on the feet through the inertia coupling
+    /// unopposed (subject01: 23 → 10 % BW GRF error on the right foot).
+    #[default]
+    Measured,
+    /// The contact model's generalized forces at the current state, all of them: the closed loop
+    /// then gives `J v̇ + J̇ v = a*` whatever the contact does, the feet follow their reference
+    /// and the simulated GRF is the contact model's along it (it equals the measured one as
+    /// far as the reference does; the residuals take the difference). A departure from METHOD §3.
+    Model,
 }
 
 impl Simulator {
@@ -112,10 +161,11 @@ impl Simulator {
         }
         let nv = model.nv();
         let task_dim = controller.task().dim();
+        let controller_feet = controller.task().frames().len();
         let mut joints: Vec<usize> = contact.points().iter().map(|p| p.joint).collect();
         joints.sort_unstable();
         joints.dedup();
-        let contact_joints = joints
+        let contact_joints: Vec<(usize, Vec<usize>)> = joints
             .into_iter()
             .filter(|&j| j > 0)
             .map(|j| {
@@ -128,6 +178,7 @@ impl Simulator {
                 (j, dofs)
             })
             .collect();
+        let distal_dofs = distal_dofs(model, &contact, controller.task().frames());
         let contact_state = contact.new_state(model, data)?;
         let contact_output = ContactOutput::new(&contact);
         Ok(Simulator {
@@ -150,7 +201,24 @@ impl Simulator {
             ks: vec![Vector6::zeros(); nv],
             task_rate: vec![0.0; task_dim],
             joint_rate: vec![0.0; nv],
+            distal_dofs,
+            expected_wrench: ExpectedWrench::Measured,
+            no_wrench: vec![Force::zero(); controller_feet],
         })
+    }
+
+    /// The controller's `ŵ` from now on (default [`ExpectedWrench::Measured`]).
+    pub fn set_expected_wrench(&mut self, e: ExpectedWrench) {
+        self.expected_wrench = e;
+    }
+
+    pub fn expected_wrench(&self) -> ExpectedWrench {
+        self.expected_wrench
+    }
+
+    /// The distal dofs: those that move a contact body but no foot frame (ascending).
+    pub fn distal_dofs(&self) -> &[usize] {
+        &self.distal_dofs
     }
 
     /// One step from `(q, v)` at time `t` (for error messages): updates `q`, `v` and the contact
@@ -182,7 +250,9 @@ impl Simulator {
     ) -> Result<(), ControlError> {
         let dt = self.settings.dt;
         let nv = model.nv();
-        self.linearise_contact();
+        if self.expected_wrench == ExpectedWrench::Measured {
+            self.linearise_contact();
+        }
         self.assemble(model, data, v, reference);
         self.pivot_ratio = self.lu.factorize();
         if self.pivot_ratio == 0.0 {
@@ -221,8 +291,37 @@ impl Simulator {
         v: &[f64],
         reference: &StepReference,
     ) -> Result<(), ControlError> {
-        self.controller.compute(model, data, q, v, reference.targets, reference.expected, (reference.q, reference.v, reference.a))?;
+        let expected = match self.expected_wrench {
+            ExpectedWrench::Measured => reference.expected,
+            ExpectedWrench::Model => {
+                if self.no_wrench.len() != reference.expected.len() {
+                    let nt = self.controller.task().frames().len();
+                    return Err(ControlError::WrongCount { what: "expected wrenches", expected: nt, got: reference.expected.len() });
+                }
+                &self.no_wrench[..]
+            }
+        };
+        self.controller.compute(model, data, q, v, reference.targets, expected, (reference.q, reference.v, reference.a))?;
         self.contact.evaluate(model, data, &self.contact_state, &mut self.contact_output)?;
+        // The contact's generalized forces the controller compensates from the model: all of
+        // them (Model), or those on the distal dofs, which the measured wrench on the foot
+        // frame cannot reach (Measured).
+        let tau_c = &self.contact_output.tau;
+        let c = &mut self.controller;
+        match self.expected_wrench {
+            ExpectedWrench::Model => {
+                for k in 0..model.nv() {
+                    c.tau[k] -= tau_c[k];
+                    c.tau_task[k] -= tau_c[k];
+                }
+            }
+            ExpectedWrench::Measured => {
+                for &k in &self.distal_dofs {
+                    c.tau[k] -= tau_c[k];
+                    c.tau_task[k] -= tau_c[k];
+                }
+            }
+        }
         self.check_contact(model, data, t, reference.targets)
     }
 
@@ -307,7 +406,6 @@ impl Simulator {
         let jtlj = &self.jtlj;
         let a_mat = self.lu.matrix_mut();
         let (ckv, ckp) = (dt * s.foot_kv + dt * dt * s.foot_kp, dt * s.foot_kp);
-        let (jkv, jkp) = (dt * s.joint_kv + dt * dt * s.joint_kp, dt * s.joint_kp);
         let tau = &self.controller.tau;
         let tau_c = &self.contact_output.tau;
         // The feedback evaluated at the step's end against the reference at the step's end:
@@ -321,8 +419,9 @@ impl Simulator {
                 self.task_rate[row] = ckp * (vr[r] - jv) + dt * s.foot_kv * ar[r];
             }
         }
+        let (jkp, jkv) = self.controller.joint_gains();
         for k in 0..nv {
-            self.joint_rate[k] = jkp * (reference.v[k] - v[k]) + dt * s.joint_kv * reference.a[k];
+            self.joint_rate[k] = dt * jkp[k] * (reference.v[k] - v[k]) + dt * jkv[k] * reference.a[k];
         }
         for r in 0..nv {
             let mut rhs = tau[r] + tau_c[r] - data.nle[r];
@@ -342,12 +441,18 @@ impl Simulator {
                     }
                     JointTracking::Decoupled => mm - jtlj[(r, c)],
                 };
-                a_mat[(r, c)] = mm + ckv * jtlj[(r, c)] + jkv * nj;
+                a_mat[(r, c)] = mm + ckv * jtlj[(r, c)] + (dt * jkv[c] + dt * dt * jkp[c]) * nj;
                 rhs += nj * self.joint_rate[c];
             }
             self.rhs[r] = rhs;
         }
         // Contact: −Σ_b J_bᵀ (dt² D_X + dt D_V) J_b, and dt J_bᵀ D_X V_b on the right.
+        // With the model's wrench fed forward the closed loop does not depend on the contact: its
+        // compensation, like the feedback above, is taken at the step's end, and the contact's
+        // stiffness cancels from the step matrix.
+        if self.expected_wrench == ExpectedWrench::Model {
+            return;
+        }
         for (jb, dofs) in &self.contact_joints {
             let k = self.d_x[*jb] * (dt * dt) + self.d_v[*jb] * dt;
             let dxv = self.d_x[*jb] * data.o_v[*jb].to_vector() * dt;
