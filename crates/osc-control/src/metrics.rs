@@ -109,6 +109,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
         "penetration_max_mm",
         "grf_force_rms_n",
         "grf_force_rms_percent_bw",
+        "reference_grf_force_rms_percent_bw",
         "cop_rms_mm",
         "deviation_from_measured_rms_mm",
         "deviation_from_measured_max_mm",
@@ -155,6 +156,9 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
             .filter(|&k| foot.stance[k] && foot.grf_simulated[k].loaded && foot.grf_measured[k].loaded)
             .map(|k| (foot.grf_simulated[k].cop - foot.grf_measured[k].cop).norm() * 1e3);
         let f_rms = rms(force_err.iter().copied());
+        let ref_rms = rms(
+            range.clone().filter_map(|k| foot.grf_reference.get(k).map(|g| (g.force - foot.grf_measured[k].force).norm())),
+        );
         let values = [
             rms(pos.iter().copied()),
             max_abs(pos.iter().copied()),
@@ -165,6 +169,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
             Some(deepest * 1e3),
             f_rms,
             f_rms.map(|f| 100.0 * f / bw),
+            ref_rms.map(|f| 100.0 * f / bw),
             rms(cop_err),
             rms(dev.iter().copied()),
             max_abs(dev.iter().copied()),
@@ -287,7 +292,12 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
                "sole_depth_m": o.sole_depth, "lowpass_hz": settings.lowpass_hz,
                "foot_kp": settings.controller.foot_kp, "foot_kv": settings.controller.foot_kv,
                "joint_kp": settings.controller.joint_kp, "joint_kv": settings.controller.joint_kv,
-               "joint_tracking": format!("{:?}", settings.controller.joint_tracking)}),
+               "joint_tracking": format!("{:?}", settings.controller.joint_tracking),
+               "expected_wrench": format!("{:?}", settings.expected_wrench),
+               "reference_load_weight": settings.reference_load_weight,
+               "distal_joint_kp": settings.distal_joint_kp,
+               "coordinate_gains": settings.controller.coordinate_gains.iter()
+                   .map(|g| json!({"coordinate": g.coordinate, "kp": g.kp, "kv": g.kv})).collect::<Vec<_>>()}),
     );
     Ok(Value::Object(out))
 }

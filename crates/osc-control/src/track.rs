@@ -6,13 +6,14 @@ use crate::controller::{FootTarget, OscController};
 use crate::error::ControlError;
 use crate::initial_state::initial_state;
 use crate::metrics::compute_metrics;
-use crate::reference::TrackingReference;
-use crate::simulation::{SimulationSettings, Simulator, StepReference};
+use crate::reference::{differentiate_weighted, TrackingReference};
+use crate::simulation::{distal_dofs, SimulationSettings, Simulator, StepReference};
 use crate::track_settings::TrackSettings;
 use crate::tracking_result::{FootSeries, PointSample, TrackingResult, WallTime};
 use nalgebra::{Matrix6, Vector6};
-use osc_contact::Ground;
-use osc_core::spatial::{Force, Vector3};
+use crate::settings::{ControllerSettings, CoordinateGains};
+use osc_contact::{ContactModel, ContactState, FootEvaluation, Ground, GroundReaction, PointState, RigidFoot, WrenchPoint};
+use osc_core::spatial::{Force, Se3, Vector3};
 use osc_core::{get_frame_placement, Data, FrameId, Model, TaskSpace};
 use osc_io::filter::{OpenSimIdProcessing, SmoothingSpline};
 use osc_io::inverse_dynamics::{inverse_dynamics, AppliedLoads, InverseDynamicsSettings};
@@ -61,16 +62,24 @@ pub fn track(
 
     // Optimal feet.
     let t = Instant::now();
-    let mut solver = FootTrajectorySolver::new(opt.clone(), &contact, rigid_feet)?;
+    let mut solver = FootTrajectorySolver::new(opt.clone(), &contact, rigid_feet.clone())?;
     let solution = solver.solve(&measurement)?;
+    let body_weight = model.total_mass() * model.gravity().norm();
     let motions = solution
         .feet
         .iter()
         .map(|foot| {
             let poses: Vec<_> = foot.iter().map(|s| s.pose).collect();
-            differentiate(&solution.time, &poses, opt.differentiation_cutoff)
+            if settings.reference_load_weight == 0.0 {
+                return Ok(differentiate(&solution.time, &poses, opt.differentiation_cutoff)?);
+            }
+            let w: Vec<f64> = foot
+                .iter()
+                .map(|s| 1.0 + settings.reference_load_weight * (s.measured_grf.normal_force.max(0.0) / body_weight).powi(4))
+                .collect();
+            differentiate_weighted(&solution.time, &poses, opt.differentiation_cutoff, &w)
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, ControlError>>()?;
     wall.optimal_feet = t.elapsed().as_secs_f64();
 
     // Simulate.
@@ -93,9 +102,17 @@ pub fn track(
     let mut task = TaskSpace::new(model, &frames)?;
     let (mut q, mut v) = initial_state(model, &mut data, &mut task, &q_ref, &v_ref, &targets)?;
     osc_core::forward_kinematics(model, &mut data, &q)?;
-    let controller = OscController::new(model, &frames, settings.controller.clone())?;
+    let controller = OscController::new(model, &frames, controller_settings(model, &contact, &frames, settings))?;
     let sim_settings = SimulationSettings { dt: settings.dt(), ..settings.simulation.clone() };
     let mut sim = Simulator::new(model, &data, controller, contact, sim_settings)?;
+    sim.set_expected_wrench(settings.expected_wrench);
+    // The contact state the optimal feet were solved with (set points under the measured feet
+    // at the first sample), not one under the simulation's initial feet.
+    for (f, foot) in rigid_feet.iter().enumerate() {
+        foot.reset_state(&sim.contact, &measurement.feet[f].poses[0], &mut sim.contact_state)?;
+    }
+    let initial_feet: Vec<Se3> = measurement.feet.iter().map(|f| f.poses[0]).collect();
+    let grf_reference = reference_grf(&sim.contact, &rigid_feet, &reference, &initial_feet)?;
     let bodies = body_list(model);
     let mut rec = Recorder::new(nfeet, n);
     let mut expected = vec![Force::zero(); nfeet];
@@ -135,6 +152,7 @@ pub fn track(
             simulated: std::mem::take(&mut rec.foot_poses[f]),
             grf_measured: solution.feet[f].iter().map(|s| s.measured_grf).collect(),
             grf_simulated: std::mem::take(&mut rec.grf[f]),
+            grf_reference: grf_reference[f].clone(),
             stance: solution.feet[f].iter().map(|s| s.measured_grf.normal_force > settings.stance_threshold).collect(),
             points: std::mem::take(&mut rec.points[f]),
         })
@@ -168,6 +186,49 @@ pub fn track(
     result.wall_time.total = start.elapsed().as_secs_f64();
     result.metrics = compute_metrics(&result, sim.contact.law(), settings)?;
     Ok(result)
+}
+
+/// The controller settings of the run: the tracker's distal-joint gains on the dofs that move a
+/// contact body but no foot frame, unless the settings name those coordinates themselves.
+fn controller_settings(model: &Model, contact: &ContactModel, frames: &[FrameId], settings: &TrackSettings) -> ControllerSettings {
+    let mut c = settings.controller.clone();
+    if let Some(kp) = settings.distal_joint_kp {
+        let named: Vec<CoordinateGains> = std::mem::take(&mut c.coordinate_gains);
+        for k in distal_dofs(model, contact, frames) {
+            c.coordinate_gains.push(CoordinateGains { coordinate: model.dof_names()[k].clone(), kp, kv: 2.0 * kp.sqrt() });
+        }
+        c.coordinate_gains.extend(named);
+    }
+    c
+}
+
+/// The contact model's GRF along the reference, per foot and sample: each foot rigid at its
+/// reference pose and twist, the contact state carried from the optimal feet's initial one
+/// (set points under the measured feet `initial`) and advanced once per sample, as the solver
+/// does. What the tracker can at best reproduce.
+fn reference_grf(
+    contact: &ContactModel,
+    feet: &[RigidFoot],
+    reference: &TrackingReference,
+    initial: &[Se3],
+) -> Result<Vec<Vec<GroundReaction>>, ControlError> {
+    let mut out = Vec::with_capacity(feet.len());
+    let mut state = ContactState { points: vec![PointState::default(); contact.npoints()] };
+    for (f, foot) in feet.iter().enumerate() {
+        let motion = &reference.feet[f];
+        foot.reset_state(contact, &initial[f], &mut state)?;
+        let mut eval = FootEvaluation::new(foot);
+        let mut grf = Vec::with_capacity(motion.len());
+        for (k, m) in motion.iter().enumerate() {
+            foot.evaluate(contact, &m.pose, &m.velocity, &state, WrenchPoint::FootOrigin, &mut eval)?;
+            grf.push(eval.grf);
+            if k + 1 < motion.len() {
+                foot.advance_state(contact, &mut state, &eval, reference.h)?;
+            }
+        }
+        out.push(grf);
+    }
+    Ok(out)
 }
 
 /// `(a0, a1, s0)`: the analysed range and the simulation's start (settle time earlier, within

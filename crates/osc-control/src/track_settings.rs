@@ -2,7 +2,7 @@
 
 use crate::error::ControlError;
 use crate::settings::{ControllerSettings, JointTracking};
-use crate::simulation::SimulationSettings;
+use crate::simulation::{ExpectedWrench, SimulationSettings};
 use osc_contact::ContactLaw;
 use osc_core::spatial::Vector3;
 
@@ -15,7 +15,10 @@ use osc_core::spatial::Vector3;
 /// simulation step per sample, a 6 Hz low-pass of the measured
 /// coordinates (OpenSim ID's), the ground height estimated from the measured COP, and 0.1 s of
 /// simulation before the analysed range (when the data have it) so that the start-up transient
-/// is over when the metrics begin.
+/// is over when the metrics begin. The controller's expected wrench is the measured one
+/// ([`ExpectedWrench::Measured`], METHOD §3), the reference is the optimal feet smoothed at
+/// `differentiation_cutoff` with no load weighting (`reference_load_weight = 0`), and the
+/// distal joints (the MTPs) are tracked with `Kp = 10⁴` (`distal_joint_kp`).
 #[derive(Clone, Debug)]
 pub struct TrackSettings {
     pub optimisation: osc_opt::Settings,
@@ -35,6 +38,22 @@ pub struct TrackSettings {
     pub stance_threshold: f64,
     /// A contact point counts as loaded (for sliding and penetration) above this normal force \[N\].
     pub loaded_point_threshold: f64,
+    /// The controller's `ŵ` (default: the measured wrench, METHOD §3).
+    pub expected_wrench: ExpectedWrench,
+    /// `W` in the data weights `w_k = 1 + W (F_n,k / m g)⁴` of the smoothing splines through the
+    /// optimal foot poses (`F_n,k` the foot's measured normal force): 0 (default) smooths all
+    /// samples alike at `differentiation_cutoff`, as [`osc_opt::differentiate`]; large values
+    /// keep the loaded samples on the solver's poses (whose contact wrench is the measured one)
+    /// and smooth only the light ones. The solver's poses jitter from sample to sample (its
+    /// deviation-rate box, stalled samples), so on subject01 `W = 10⁶` brings the reference's
+    /// own GRF error from 13 / 5 % BW to 1.8 / 1.1 % BW but raises the residual peaks ~8-fold.
+    pub reference_load_weight: f64,
+    /// Joint-tracking `Kp` of the distal dofs, which move a contact body but no foot frame
+    /// (gait2392: the MTP joints), in the joint tracking's units (N·m/rad for the PD); `Kv = 2√Kp`.
+    /// `None`: the controller's common gains. Coordinates named in the controller's
+    /// `coordinate_gains` keep their own. Default `10⁴`: the toes carry the stiff contact and the
+    /// optimal feet hold the MTP at the measured angle.
+    pub distal_joint_kp: Option<f64>,
 }
 
 impl Default for TrackSettings {
@@ -54,6 +73,9 @@ impl Default for TrackSettings {
             settle_time: 0.1,
             stance_threshold: 20.0,
             loaded_point_threshold: 10.0,
+            expected_wrench: ExpectedWrench::Measured,
+            reference_load_weight: 0.0,
+            distal_joint_kp: Some(1.0e4),
         }
     }
 }
@@ -127,6 +149,18 @@ impl TrackSettingsBuilder {
         self.s.stance_threshold = n;
         self
     }
+    pub fn expected_wrench(mut self, e: ExpectedWrench) -> Self {
+        self.s.expected_wrench = e;
+        self
+    }
+    pub fn reference_load_weight(mut self, w: f64) -> Self {
+        self.s.reference_load_weight = w;
+        self
+    }
+    pub fn distal_joint_kp(mut self, kp: Option<f64>) -> Self {
+        self.s.distal_joint_kp = kp;
+        self
+    }
 
     pub fn build(mut self) -> Result<TrackSettings, ControlError> {
         self.s.optimisation = self.opt.build()?;
@@ -138,6 +172,8 @@ impl TrackSettingsBuilder {
             ("settle_time", s.settle_time),
             ("stance_threshold", s.stance_threshold),
             ("loaded_point_threshold", s.loaded_point_threshold),
+            ("reference_load_weight", s.reference_load_weight),
+            ("distal_joint_kp", s.distal_joint_kp.unwrap_or(0.0)),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(ControlError::InvalidSetting { name, value, reason: "must be finite and ≥ 0" });
@@ -154,5 +190,23 @@ impl TrackSettingsBuilder {
             }
         }
         Ok(self.s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_new_settings_have_their_documented_defaults_and_are_validated() {
+        let s = TrackSettings::builder().build().unwrap();
+        assert_eq!(s.expected_wrench, ExpectedWrench::Measured);
+        assert_eq!((s.reference_load_weight, s.distal_joint_kp), (0.0, Some(1.0e4)));
+        let s = TrackSettings::builder().expected_wrench(ExpectedWrench::Model).reference_load_weight(1e6).distal_joint_kp(None).build().unwrap();
+        assert_eq!((s.expected_wrench, s.reference_load_weight, s.distal_joint_kp), (ExpectedWrench::Model, 1e6, None));
+        for (w, kp) in [(-1.0, None), (f64::NAN, None), (0.0, Some(-1.0)), (0.0, Some(f64::INFINITY))] {
+            let r = TrackSettings::builder().reference_load_weight(w).distal_joint_kp(kp).build();
+            assert!(matches!(r, Err(ControlError::InvalidSetting { .. })), "{w} {kp:?}");
+        }
     }
 }

@@ -30,6 +30,9 @@ pub struct FootSeries {
     pub simulated: Vec<Se3>,
     pub grf_measured: Vec<GroundReaction>,
     pub grf_simulated: Vec<GroundReaction>,
+    /// The contact model's GRF along the reference (the foot rigid at its optimal pose and
+    /// velocity as the controller follows them, the solver's contact state carried along).
+    pub grf_reference: Vec<GroundReaction>,
     /// Measured normal force above the stance threshold.
     pub stance: Vec<bool>,
     /// Per sample, the foot's contact points.
