@@ -19,12 +19,33 @@ fn run() -> Option<TrackingResult> {
     let osim = osc::io::osim::load_osim(dir.join("subject01_simbody.osim"), &locks).unwrap();
     let ik = osc::io::storage::read_storage(dir.join("subject01_walk1_ik.mot")).unwrap();
     let (loads, data) = osc::io::external_loads::load_data(dir.join("subject01_walk1_grf.xml")).unwrap();
-    // For exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp, s⁻²>.
-    let substeps = std::env::var("OSC_SUBSTEPS").ok().and_then(|s| s.parse().ok()).unwrap_or(1);
+    // For exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp, s⁻²>, OSC_EXPECTED=model, OSC_REF_WEIGHT=<W>,
+    // OSC_DISTAL_KP=<N·m/rad>, OSC_PELVIS=<translation Kp N/m>,<rotation Kp N·m/rad>.
+    let env = |k: &str| std::env::var(k).ok();
+    let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
     let mut builder = TrackSettings::builder().belt_velocity(Vector3::new(-1.13, 0.0, 0.0)).substeps(substeps);
-    if let Some(kp) = std::env::var("OSC_KP").ok().and_then(|s| s.parse::<f64>().ok()) {
-        let c = TrackSettings::default().controller;
-        builder = builder.controller(ControllerSettings { foot_kp: kp, foot_kv: 2.0 * kp.sqrt(), ..c });
+    let mut c = TrackSettings::default().controller;
+    if let Some(kp) = env("OSC_KP").and_then(|s| s.parse::<f64>().ok()) {
+        c = ControllerSettings { foot_kp: kp, foot_kv: 2.0 * kp.sqrt(), ..c };
+    }
+    if let Some(v) = env("OSC_PELVIS") {
+        let g: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
+        for (n, kp, m) in [("pelvis_tx", g[0], 72.6), ("pelvis_ty", g[0], 72.6), ("pelvis_tz", g[0], 72.6)]
+            .into_iter()
+            .chain(["pelvis_tilt", "pelvis_list", "pelvis_rotation"].map(|n| (n, g[1], 10.0)))
+        {
+            c.coordinate_gains.push(CoordinateGains { coordinate: n.into(), kp, kv: 2.0 * (kp * m).sqrt() });
+        }
+    }
+    builder = builder.controller(c);
+    if env("OSC_EXPECTED").as_deref() == Some("model") {
+        builder = builder.expected_wrench(ExpectedWrench::Model);
+    }
+    if let Some(w) = env("OSC_REF_WEIGHT").and_then(|s| s.parse::<f64>().ok()) {
+        builder = builder.reference_load_weight(w);
+    }
+    if let Some(kp) = env("OSC_DISTAL_KP").and_then(|s| s.parse::<f64>().ok()) {
+        builder = builder.distal_joint_kp(Some(kp));
     }
     let settings = builder.build().unwrap();
     let r = track(&osim, &ik, &AppliedLoads { loads, data }, &settings, Some(STRIDE)).unwrap();
