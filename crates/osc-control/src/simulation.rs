@@ -13,7 +13,11 @@
 //! loop stiff and nothing else:
 //! - contact: per point the law's partial derivatives ([`osc_contact::PointJacobian`]) mapped to
 //!   the wrench of its body about the world origin as a function of the body's spatial
-//!   displacement and velocity, then `Σ_b J_bᵀ (dt² D_X + dt D_V) J_b` over the contact bodies;
+//!   displacement and velocity, then `Σ_b J_bᵀ (dt² D_X + dt D_V) J_b` over the contact bodies,
+//!   and on the right the shear springs' change as their set points ride the belt over the step
+//!   (`−∂F_t/∂p_t v_belt dt` per point; without it a treadmill stance foot carried at belt speed
+//!   is pushed forward by `k_t |v_belt| dt` per loaded point, 38 N at subject01's 1.13 m/s and
+//!   600 Hz, and the step-start shear settles ~60 N off the measured one);
 //! - foot task feedback: `∂τ/∂q ≈ −Kp Jᵀ Λ J`, `∂τ/∂v ≈ −Kv Jᵀ Λ J`;
 //! - joint tracking in the null space: `−Kp N`, `−Kv N` (PD) or `−Kp N M`, `−Kv N M` (decoupled,
 //!   `N M = M − Jᵀ Λ J`).
@@ -107,8 +111,19 @@ pub struct Simulator {
     step_q: Vec<f64>,
     jtlj: DMatrix<f64>,
     lj: DMatrix<f64>,
+    /// The controller's part of the step matrix (`−dt ∂τ/∂v − dt² ∂τ/∂q`) and of its right-hand
+    /// side, for [`Simulator::applied`].
+    ctrl_matrix: DMatrix<f64>,
+    ctrl_rhs: Vec<f64>,
+    /// `[nv]` the generalized forces the controller applied over the last step: its torques at
+    /// the step's end as the linearly implicit step integrates them (the recorded `τ` of the
+    /// controller is their value at the step's start). Its root-joint entries are the residuals.
+    pub applied: DVector<f64>,
     d_x: Vec<Matrix6<f64>>,
     d_v: Vec<Matrix6<f64>>,
+    /// Per contact body, the change of its contact wrench over a step from the set points'
+    /// motion with the belt (world axes, about the world origin).
+    d_belt: Vec<Vector6<f64>>,
     /// Contact bodies (joint indices) and the dofs that move each.
     contact_joints: Vec<(usize, Vec<usize>)>,
     ks: Vec<Vector6<f64>>,
@@ -195,8 +210,12 @@ impl Simulator {
             step_q: vec![0.0; model.nq()],
             jtlj: DMatrix::zeros(nv, nv),
             lj: DMatrix::zeros(task_dim, nv),
+            ctrl_matrix: DMatrix::zeros(nv, nv),
+            ctrl_rhs: vec![0.0; nv],
+            applied: DVector::zeros(nv),
             d_x: vec![Matrix6::zeros(); model.njoints()],
             d_v: vec![Matrix6::zeros(); model.njoints()],
+            d_belt: vec![Vector6::zeros(); model.njoints()],
             contact_joints,
             ks: vec![Vector6::zeros(); nv],
             task_rate: vec![0.0; task_dim],
@@ -259,6 +278,13 @@ impl Simulator {
             return Err(ControlError::Diverged { time: t, cause: "the step matrix is singular".into() });
         }
         self.lu.solve(&mut self.rhs, &mut self.scratch);
+        for r in 0..nv {
+            let mut f = self.controller.tau[r] + self.ctrl_rhs[r];
+            for c in 0..nv {
+                f -= self.ctrl_matrix[(r, c)] * self.rhs[c];
+            }
+            self.applied[r] = f;
+        }
         for k in 0..nv {
             let a = self.rhs[k];
             if !a.is_finite() {
@@ -363,10 +389,14 @@ impl Simulator {
         for (j, _) in &self.contact_joints {
             self.d_x[*j] = Matrix6::zeros();
             self.d_v[*j] = Matrix6::zeros();
+            self.d_belt[*j] = Vector6::zeros();
         }
         let ground = self.contact.ground();
         let n = *ground.normal();
         let p = Matrix3::identity() - n * n.transpose();
+        // The set points move with the belt over the step (`advance_state`): the shear spring at
+        // the step's end pulls towards `p0 + v_belt dt`, i.e. `−∂F_t/∂p_t · v_belt dt` more.
+        let belt_step = p * ground.belt_velocity() * self.settings.dt;
         let law = self.contact.law();
         for (i, pt) in self.contact.points().iter().enumerate() {
             let pc = &self.contact_output.points[i];
@@ -389,6 +419,10 @@ impl Simulator {
             { let mut blk = dv.fixed_view_mut::<3, 6>(0, 0); blk += bu; }
             let arm_u = xs * bu;
             { let mut blk = dv.fixed_view_mut::<3, 6>(3, 0); blk += arm_u; }
+            let f_belt = -(jac.dt_dpos * belt_step);
+            let db = &mut self.d_belt[pt.joint];
+            { let mut blk = db.fixed_rows_mut::<3>(0); blk += f_belt; }
+            { let mut blk = db.fixed_rows_mut::<3>(3); blk += x.cross(&f_belt); }
         }
     }
 
@@ -424,9 +458,9 @@ impl Simulator {
             self.joint_rate[k] = dt * jkp[k] * (reference.v[k] - v[k]) + dt * jkv[k] * reference.a[k];
         }
         for r in 0..nv {
-            let mut rhs = tau[r] + tau_c[r] - data.nle[r];
+            let mut ctrl_rhs = 0.0;
             for b in 0..m {
-                rhs += self.lj[(b, r)] * self.task_rate[b];
+                ctrl_rhs += self.lj[(b, r)] * self.task_rate[b];
             }
             for c in 0..nv {
                 let mm = data.mass_matrix[(r, c)];
@@ -441,10 +475,13 @@ impl Simulator {
                     }
                     JointTracking::Decoupled => mm - jtlj[(r, c)],
                 };
-                a_mat[(r, c)] = mm + ckv * jtlj[(r, c)] + (dt * jkv[c] + dt * dt * jkp[c]) * nj;
-                rhs += nj * self.joint_rate[c];
+                let ctrl = ckv * jtlj[(r, c)] + (dt * jkv[c] + dt * dt * jkp[c]) * nj;
+                self.ctrl_matrix[(r, c)] = ctrl;
+                a_mat[(r, c)] = mm + ctrl;
+                ctrl_rhs += nj * self.joint_rate[c];
             }
-            self.rhs[r] = rhs;
+            self.ctrl_rhs[r] = ctrl_rhs;
+            self.rhs[r] = tau[r] + tau_c[r] - data.nle[r] + ctrl_rhs;
         }
         // Contact: −Σ_b J_bᵀ (dt² D_X + dt D_V) J_b, and dt J_bᵀ D_X V_b on the right.
         // With the model's wrench fed forward the closed loop does not depend on the contact: its
@@ -455,7 +492,7 @@ impl Simulator {
         }
         for (jb, dofs) in &self.contact_joints {
             let k = self.d_x[*jb] * (dt * dt) + self.d_v[*jb] * dt;
-            let dxv = self.d_x[*jb] * data.o_v[*jb].to_vector() * dt;
+            let dxv = self.d_x[*jb] * data.o_v[*jb].to_vector() * dt + self.d_belt[*jb];
             for &b in dofs {
                 self.ks[b] = k * data.o_s[b].to_vector();
             }

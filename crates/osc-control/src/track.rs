@@ -137,6 +137,9 @@ pub fn track(
                 break;
             }
             sim.advance(model, &mut data, time, &mut q, &mut v, &r)?;
+            if sub == 0 {
+                rec.applied(model, &data, sim.applied.as_slice());
+            }
         }
     }
     wall.simulate = t.elapsed().as_secs_f64();
@@ -373,6 +376,14 @@ impl Recorder {
             grf: vec![Vec::with_capacity(n); nfeet],
             points: vec![Vec::with_capacity(n); nfeet],
             body_origins: Vec::with_capacity(n),
+        }
+    }
+
+    /// Replaces the last sample's torques and residuals by those the step from it applied.
+    fn applied(&mut self, model: &Model, data: &Data, tau: &[f64]) {
+        if let (Some(t), Some(res)) = (self.tau.last_mut(), self.residuals.last_mut()) {
+            t.copy_from_slice(tau);
+            *res = residual_wrench(model, data, tau);
         }
     }
 

@@ -68,7 +68,9 @@ pub struct TrackingResult {
     /// Simulated coordinates, one row per sample (nq entries).
     pub q: Vec<Vec<f64>>,
     pub v: Vec<Vec<f64>>,
-    /// Generalized forces applied by the controller (nv per row); the root joint's are the residuals.
+    /// Generalized forces applied by the controller (nv per row) over the step from each sample
+    /// ([`crate::Simulator::applied`]: the controller's torques at the step's end, as the implicit
+    /// step integrates them; at the last sample, at the sample); the root joint's are the residuals.
     pub tau: Vec<Vec<f64>>,
     /// Filtered measured coordinates at the same samples.
     pub q_reference: Vec<Vec<f64>>,
