@@ -295,6 +295,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
                "joint_tracking": format!("{:?}", settings.controller.joint_tracking),
                "expected_wrench": format!("{:?}", settings.expected_wrench),
                "reference_load_weight": settings.reference_load_weight,
+               "reference_transition_s_weight": [settings.reference_transition.0, settings.reference_transition.1],
                "distal_joint_kp": settings.distal_joint_kp,
                "coordinate_gains": settings.controller.coordinate_gains.iter()
                    .map(|g| json!({"coordinate": g.coordinate, "kp": g.kp, "kv": g.kv})).collect::<Vec<_>>()}),

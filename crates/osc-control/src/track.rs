@@ -70,13 +70,23 @@ pub fn track(
         .iter()
         .map(|foot| {
             let poses: Vec<_> = foot.iter().map(|s| s.pose).collect();
-            if settings.reference_load_weight == 0.0 {
+            let (window, eps) = settings.reference_transition;
+            if settings.reference_load_weight == 0.0 && (window == 0.0 || eps == 1.0) {
                 return Ok(differentiate(&solution.time, &poses, opt.differentiation_cutoff)?);
             }
-            let w: Vec<f64> = foot
+            let mut w: Vec<f64> = foot
                 .iter()
                 .map(|s| 1.0 + settings.reference_load_weight * (s.measured_grf.normal_force.max(0.0) / body_weight).powi(4))
                 .collect();
+            // Within `window` of a stance/swing switch the spline may leave the samples.
+            let half = (window * opt.sample_rate).round() as usize;
+            let mut near = vec![false; foot.len()];
+            for k in 1..foot.len() {
+                if foot[k].stance != foot[k - 1].stance {
+                    near[k.saturating_sub(half)..(k + half).min(foot.len())].iter_mut().for_each(|x| *x = true);
+                }
+            }
+            w.iter_mut().zip(&near).filter(|(_, n)| **n).for_each(|(x, _)| *x *= eps);
             differentiate_weighted(&solution.time, &poses, opt.differentiation_cutoff, &w)
         })
         .collect::<Result<Vec<_>, ControlError>>()?;

@@ -17,7 +17,8 @@ use osc_core::spatial::Vector3;
 /// simulation before the analysed range (when the data have it) so that the start-up transient
 /// is over when the metrics begin. The controller's expected wrench is the measured one
 /// ([`ExpectedWrench::Measured`], METHOD §3), the reference is the optimal feet smoothed at
-/// `differentiation_cutoff` with no load weighting (`reference_load_weight = 0`), and the
+/// `differentiation_cutoff` with no load weighting (`reference_load_weight = 0`) but free to
+/// leave the optimal poses within 40 ms of the stance/swing switches (`reference_transition`), and the
 /// distal joints (the MTPs) are tracked with `Kp = 10⁴` (`distal_joint_kp`).
 #[derive(Clone, Debug)]
 pub struct TrackSettings {
@@ -48,6 +49,16 @@ pub struct TrackSettings {
     /// deviation-rate box, stalled samples), so on subject01 `W = 10⁶` brings the reference's
     /// own GRF error from 13 / 5 % BW to 1.8 / 1.1 % BW but raises the residual peaks ~8-fold.
     pub reference_load_weight: f64,
+    /// `(window, weight)`: the smoothing splines' data weights are multiplied by `weight` within
+    /// `window` \[s\] of each stance/swing switch of the foot (default `(0.04, 0.01)`; `(0, 1)`:
+    /// off). The optimal feet jump there in one sample (swing: the measured pose; stance: pressed
+    /// into the belt and carried with it; subject01: 13 mm down at the right heel strike, 38 mm at
+    /// the toe-offs); at uniform weights the spline spreads the jump into the stance, where the
+    /// stiff contact turns it into GRF error, and into the accelerations (residual and hip
+    /// torque spikes). Subject01, against uniform weights: reference GRF error 13.4 / 5.2 →
+    /// 6.9 / 3.9 % BW, residual force peak 1.6 → 1.1 kN, hip-flexion torque correlation with ID
+    /// 0.64 / 0.36 → 0.72 / 0.63.
+    pub reference_transition: (f64, f64),
     /// Joint-tracking `Kp` of the distal dofs, which move a contact body but no foot frame
     /// (gait2392: the MTP joints), in the joint tracking's units (N·m/rad for the PD); `Kv = 2√Kp`.
     /// `None`: the controller's common gains. Coordinates named in the controller's
@@ -75,6 +86,7 @@ impl Default for TrackSettings {
             loaded_point_threshold: 10.0,
             expected_wrench: ExpectedWrench::Measured,
             reference_load_weight: 0.0,
+            reference_transition: (0.04, 0.01),
             distal_joint_kp: Some(1.0e4),
         }
     }
@@ -157,6 +169,10 @@ impl TrackSettingsBuilder {
         self.s.reference_load_weight = w;
         self
     }
+    pub fn reference_transition(mut self, window: f64, weight: f64) -> Self {
+        self.s.reference_transition = (window, weight);
+        self
+    }
     pub fn distal_joint_kp(mut self, kp: Option<f64>) -> Self {
         self.s.distal_joint_kp = kp;
         self
@@ -178,6 +194,13 @@ impl TrackSettingsBuilder {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(ControlError::InvalidSetting { name, value, reason: "must be finite and ≥ 0" });
             }
+        }
+        let (window, weight) = s.reference_transition;
+        if !(window.is_finite() && window >= 0.0) {
+            return Err(ControlError::InvalidSetting { name: "reference transition window", value: window, reason: "must be finite and ≥ 0" });
+        }
+        if !(weight > 0.0 && weight <= 1.0) {
+            return Err(ControlError::InvalidSetting { name: "reference transition weight", value: weight, reason: "must be in (0, 1]" });
         }
         if let Some(hz) = s.lowpass_hz {
             if !(hz.is_finite() && hz > 0.0) {
@@ -201,7 +224,11 @@ mod tests {
     fn the_new_settings_have_their_documented_defaults_and_are_validated() {
         let s = TrackSettings::builder().build().unwrap();
         assert_eq!(s.expected_wrench, ExpectedWrench::Measured);
-        assert_eq!((s.reference_load_weight, s.distal_joint_kp), (0.0, Some(1.0e4)));
+        assert_eq!((s.reference_load_weight, s.distal_joint_kp, s.reference_transition), (0.0, Some(1.0e4), (0.04, 0.01)));
+        for (w, e) in [(-0.1, 0.5), (f64::NAN, 0.5), (0.04, 0.0), (0.04, 1.5), (0.04, f64::NAN)] {
+            assert!(TrackSettings::builder().reference_transition(w, e).build().is_err(), "{w} {e}");
+        }
+        assert!(TrackSettings::builder().reference_transition(0.0, 1.0).build().is_ok());
         let s = TrackSettings::builder().expected_wrench(ExpectedWrench::Model).reference_load_weight(1e6).distal_joint_kp(None).build().unwrap();
         assert_eq!((s.expected_wrench, s.reference_load_weight, s.distal_joint_kp), (ExpectedWrench::Model, 1e6, None));
         for (w, kp) in [(-1.0, None), (f64::NAN, None), (0.0, Some(-1.0)), (0.0, Some(f64::INFINITY))] {
