@@ -12,18 +12,30 @@ use support::shared_dir;
 
 const STRIDE: (f64, f64) = (0.618, 1.852);
 
-fn run() -> Option<TrackingResult> {
-    let dir = shared_dir()?.join("data/opensim-gait2392");
-    let locks: Vec<(String, Option<f64>)> =
-        ["lumbar_extension", "lumbar_bending", "lumbar_rotation"].iter().map(|c| (c.to_string(), Some(0.0))).collect();
-    let osim = osc::io::osim::load_osim(dir.join("subject01_simbody.osim"), &locks).unwrap();
-    let ik = osc::io::storage::read_storage(dir.join("subject01_walk1_ik.mot")).unwrap();
-    let (loads, data) = osc::io::external_loads::load_data(dir.join("subject01_walk1_grf.xml")).unwrap();
-    // For exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp, s⁻²>, OSC_EXPECTED=model, OSC_REF_WEIGHT=<W>,
-    // OSC_DISTAL_KP=<N·m/rad>, OSC_PELVIS=<translation Kp N/m>,<rotation Kp N·m/rad>.
+/// The default settings on the treadmill.
+fn defaults() -> TrackSettingsBuilder {
+    TrackSettings::builder().belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
+}
+
+/// The settings that reproduce the measured GRF: the contact model's wrench fed forward, the
+/// reference kept on the optimal poses where the feet are loaded (no freedom at the
+/// stance/swing switches), stiff feet. Its price: residual force peaks ~7.6 kN.
+fn grf_settings() -> TrackSettingsBuilder {
+    let c = TrackSettings::default().controller;
+    defaults()
+        .expected_wrench(ExpectedWrench::Model)
+        .reference_load_weight(1e6)
+        .reference_transition(0.0, 1.0)
+        .controller(ControllerSettings { foot_kp: 3e5, foot_kv: 2.0 * 3e5f64.sqrt(), ..c })
+}
+
+/// The defaults, changed by the environment for exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp,
+/// s⁻²>, OSC_EXPECTED=model, OSC_REF_WEIGHT=<W>, OSC_TRANSITION=<window s>,<weight>,
+/// OSC_DISTAL_KP=<N·m/rad>, OSC_PELVIS=<translation Kp N/m>,<rotation Kp N·m/rad>.
+fn explored() -> TrackSettingsBuilder {
     let env = |k: &str| std::env::var(k).ok();
     let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
-    let mut builder = TrackSettings::builder().belt_velocity(Vector3::new(-1.13, 0.0, 0.0)).substeps(substeps);
+    let mut builder = defaults().substeps(substeps);
     let mut c = TrackSettings::default().controller;
     if let Some(kp) = env("OSC_KP").and_then(|s| s.parse::<f64>().ok()) {
         c = ControllerSettings { foot_kp: kp, foot_kv: 2.0 * kp.sqrt(), ..c };
@@ -44,9 +56,23 @@ fn run() -> Option<TrackingResult> {
     if let Some(w) = env("OSC_REF_WEIGHT").and_then(|s| s.parse::<f64>().ok()) {
         builder = builder.reference_load_weight(w);
     }
+    if let Some(v) = env("OSC_TRANSITION") {
+        let g: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
+        builder = builder.reference_transition(g[0], g[1]);
+    }
     if let Some(kp) = env("OSC_DISTAL_KP").and_then(|s| s.parse::<f64>().ok()) {
         builder = builder.distal_joint_kp(Some(kp));
     }
+    builder
+}
+
+fn run(builder: TrackSettingsBuilder) -> Option<TrackingResult> {
+    let dir = shared_dir()?.join("data/opensim-gait2392");
+    let locks: Vec<(String, Option<f64>)> =
+        ["lumbar_extension", "lumbar_bending", "lumbar_rotation"].iter().map(|c| (c.to_string(), Some(0.0))).collect();
+    let osim = osc::io::osim::load_osim(dir.join("subject01_simbody.osim"), &locks).unwrap();
+    let ik = osc::io::storage::read_storage(dir.join("subject01_walk1_ik.mot")).unwrap();
+    let (loads, data) = osc::io::external_loads::load_data(dir.join("subject01_walk1_grf.xml")).unwrap();
     let settings = builder.build().unwrap();
     let r = track(&osim, &ik, &AppliedLoads { loads, data }, &settings, Some(STRIDE)).unwrap();
     println!("{}", serde_json::to_string_pretty(&r.metrics).unwrap());
@@ -76,7 +102,7 @@ const KEYS: [&str; 18] = [
 
 #[test]
 fn subject01_tracking_runs_through_the_stride_and_writes_its_results() {
-    let Some(r) = run() else { return };
+    let Some(r) = run(explored()) else { return };
     assert!(r.q.iter().flatten().chain(r.tau.iter().flatten()).all(|x| x.is_finite()));
     let m = &r.metrics;
     for key in KEYS {
@@ -96,24 +122,58 @@ fn subject01_tracking_runs_through_the_stride_and_writes_its_results() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+fn value(m: &serde_json::Value, key: &str, name: &str) -> f64 {
+    m[key][name].as_f64().unwrap_or_else(|| panic!("metrics.json lacks {key}.{name}"))
+}
+
+/// The parts of the issue's thresholds the defaults meet.
 #[test]
-#[ignore = "not met yet (defaults): foot tracking 1.2 / 1.0 mm and 0.6 / 0.8° RMS (right / left, met), but GRF force \
-            RMS 23 / 13 % BW, sliding 14 / 9 mm, hip and knee torque correlation with ID 0.5–0.7, pelvis residual \
-            peaks ~1.4 kN: the optimal feet's COP cannot follow the measured COP without sliding (issue 5) and the \
-            stance feet's millimetre errors change the exponential law's force by tens of percent"]
-fn subject01_meets_the_issue_thresholds() {
-    let Some(r) = run() else { return };
+fn subject01_defaults_track_the_feet_and_the_knee_and_ankle_torques() {
+    let Some(r) = run(defaults()) else { return };
     let m = &r.metrics;
     for foot in ["calcn_r", "calcn_l"] {
-        assert!(m["foot_position_rms_mm"][foot].as_f64().unwrap() <= 2.0, "{foot}");
-        assert!(m["foot_orientation_rms_deg"][foot].as_f64().unwrap() <= 1.0, "{foot}");
-        assert!(m["sliding_max_mm"][foot].as_f64().unwrap() <= 2.0, "{foot}");
-        assert!(m["grf_force_rms_percent_bw"][foot].as_f64().unwrap() <= 2.0, "{foot}");
+        let (p, o) = (value(m, "foot_position_rms_mm", foot), value(m, "foot_orientation_rms_deg", foot));
+        assert!(p <= 2.0 && o <= 1.0, "{foot}: foot tracking {p} mm, {o}°");
+    }
+    for c in ["knee_angle_r", "ankle_angle_r", "knee_angle_l", "ankle_angle_l"] {
+        let x = value(m, "torque_correlation_vs_id", c);
+        assert!(x >= 0.9, "{c}: torque correlation with ID {x}");
+    }
+}
+
+/// The GRF threshold, met with the model's wrench fed forward and a near-interpolating
+/// reference ([`grf_settings`]).
+#[test]
+fn subject01_reproduces_the_measured_grf_with_the_models_wrench_fed_forward() {
+    let Some(r) = run(grf_settings()) else { return };
+    let m = &r.metrics;
+    for foot in ["calcn_r", "calcn_l"] {
+        let g = value(m, "grf_force_rms_percent_bw", foot);
+        assert!(g <= 2.0, "{foot}: GRF force RMS error {g} % BW");
+        let (p, o) = (value(m, "foot_position_rms_mm", foot), value(m, "foot_orientation_rms_deg", foot));
+        assert!(p <= 2.0 && o <= 1.0, "{foot}: foot tracking {p} mm, {o}°");
+    }
+}
+
+#[test]
+#[ignore = "not met yet (defaults): GRF force RMS 3.9 / 5.5 % BW (right / left; the reference itself 6.9 / 3.9; \
+            met at 1.65 / 1.73 % BW by grf_settings, at residual peaks of 7.6 kN), sliding 9.3 / 8.4 mm (the \
+            optimal feet slide 13 / 7 mm: a rigid sole cannot follow the measured COP), joint-angle RMS \
+            subtalar_l 5.7°, hip_rotation 3.6 / 4.0°, ankle_l 3.5° (the optimal feet are rotated 7 / 11° RMS \
+            from the measured in stance, which the legs absorb), hip flexion torque correlation with ID \
+            0.72 / 0.63; met: foot tracking 0.43 / 0.38 mm and 0.34 / 0.46°, knee and ankle torque \
+            correlation 0.91 / 0.95 and 1.00 / 1.00"]
+fn subject01_meets_the_issue_thresholds() {
+    let Some(r) = run(defaults()) else { return };
+    let m = &r.metrics;
+    for foot in ["calcn_r", "calcn_l"] {
+        assert!(value(m, "sliding_max_mm", foot) <= 2.0, "{foot}");
+        assert!(value(m, "grf_force_rms_percent_bw", foot) <= 2.0, "{foot}");
     }
     for (c, v) in m["joint_angle_rms_deg"].as_object().unwrap() {
         assert!(v.as_f64().unwrap() <= 3.0, "{c}");
     }
-    for c in ["hip_flexion_r", "knee_angle_r", "ankle_angle_r", "hip_flexion_l", "knee_angle_l", "ankle_angle_l"] {
-        assert!(m["torque_correlation_vs_id"][c].as_f64().unwrap() >= 0.9, "{c}");
+    for c in ["hip_flexion_r", "hip_flexion_l"] {
+        assert!(value(m, "torque_correlation_vs_id", c) >= 0.9, "{c}");
     }
 }
