@@ -506,3 +506,125 @@ impl Simulator {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::settings::ControllerSettings;
+    use osc_contact::{AndersonLaw, FootSpec, Ground, PointSpec};
+    use osc_core::spatial::{Inertia, Motion, Se3, Vector3};
+    use osc_core::{forward_kinematics, JointKind, ModelBuilder};
+
+    const BELT: f64 = -1.13;
+    const MASS: f64 = 1.2;
+
+    /// A free-floating foot with four sole points 1 cm below its origin, on a y-up belt.
+    fn foot() -> (Model, ContactModel, FrameId) {
+        let mut b = ModelBuilder::new("foot");
+        b.gravity(Vector3::new(0.0, -9.80665, 0.0));
+        let inertia = Inertia::from_com(MASS, Vector3::new(0.1, 0.0, 0.0), Matrix3::from_diagonal_element(4e-3));
+        let body = b.add_joint(ModelBuilder::WORLD, "foot", JointKind::FreeFlyer, Se3::identity(), inertia).unwrap();
+        b.add_frame("calcn", body, Se3::identity()).unwrap();
+        let model = b.build().unwrap();
+        let sole = [[0.02, -0.01, -0.03], [0.02, -0.01, 0.03], [0.18, -0.01, -0.04], [0.18, -0.01, 0.04]];
+        let points = sole.iter().map(|p| PointSpec::new("calcn", *p)).collect();
+        let ground = Ground::new(Vector3::zeros(), Vector3::y(), Vector3::new(BELT, 0.0, 0.0)).unwrap();
+        let contact = ContactModel::builder()
+            .law(AndersonLaw::default())
+            .ground(ground)
+            .foot(FootSpec::explicit("foot", "calcn", points))
+            .build(&model)
+            .unwrap();
+        let frame = model.frame_id("calcn").unwrap();
+        (model, contact, frame)
+    }
+
+    /// Runs `steps` steps of the foot carried by the belt at height `y` (its points `y − 1 cm`
+    /// above the ground), `expected` fed forward; returns the mean fore-aft contact force over the
+    /// last half and the largest foot position error.
+    fn ride(mode: ExpectedWrench, y: f64, expected: Force, steps: usize) -> (f64, f64) {
+        let (model, contact, frame) = foot();
+        let mut data = Data::new(&model);
+        let mut q = model.neutral();
+        q[1] = y;
+        let mut v = vec![0.0; model.nv()];
+        v[0] = BELT;
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        let controller = OscController::new(&model, &[frame], ControllerSettings::builder().foot_gains(3e4, None).build().unwrap()).unwrap();
+        let mut sim = Simulator::new(&model, &data, controller, contact, SimulationSettings::default()).unwrap();
+        sim.set_expected_wrench(mode);
+        let dt = sim.settings.dt;
+        let (mut fx, mut n, mut worst) = (0.0, 0, 0.0f64);
+        let zero = vec![0.0; model.nv()];
+        for k in 0..steps {
+            let t = k as f64 * dt;
+            let pose = Se3 { rot: Matrix3::identity(), trans: Vector3::new(BELT * t, y, 0.0) };
+            let targets = [FootTarget { pose, velocity: Motion::new(Vector3::new(BELT, 0.0, 0.0), Vector3::zeros()), acceleration: Motion::zero() }];
+            let (qr, vr) = (q.clone(), v.clone());
+            let r = StepReference { targets: &targets, expected: &[expected], q: &qr, v: &vr, a: &zero };
+            sim.observe(&model, &mut data, t, &q, &v, &r).unwrap();
+            let x = get_frame_placement(&model, &data, frame).unwrap();
+            worst = worst.max((x.trans - pose.trans).norm());
+            if k >= steps / 2 {
+                fx += sim.contact_output.feet[0].wrench.lin.x;
+                n += 1;
+            }
+            sim.advance(&model, &mut data, t, &mut q, &mut v, &r).unwrap();
+        }
+        (fx / n as f64, worst)
+    }
+
+    #[test]
+    fn the_steps_contact_linearisation_predicts_the_contact_at_the_steps_end_on_a_belt() {
+        // A foot carried by the belt at the height where the law carries its weight. The step
+        // integrates the contact wrench linearised to its end, `w + D_X dt V⁺ + D_V (V⁺ − V)`
+        // plus the set points' ride with the belt; that must be the wrench the contact model
+        // gives at the step's end with the advanced state. Without the belt term it missed it
+        // by k_t |v_belt| dt = 38 N per sticking point, fore-aft.
+        let (model, contact, frame) = foot();
+        let y = AndersonLaw::default().static_height(MASS * 9.80665 / 4.0) + 0.01;
+        let weight = Force::new(Vector3::new(0.0, MASS * 9.80665, 0.0), Vector3::zeros());
+        let mut data = Data::new(&model);
+        let mut q = model.neutral();
+        q[1] = y;
+        let mut v = vec![0.0; model.nv()];
+        v[0] = BELT;
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        let controller = OscController::new(&model, &[frame], ControllerSettings::builder().foot_gains(3e4, None).build().unwrap()).unwrap();
+        let mut sim = Simulator::new(&model, &data, controller, contact, SimulationSettings::default()).unwrap();
+        let dt = sim.settings.dt;
+        let zero = vec![0.0; model.nv()];
+        let mut worst = 0.0f64;
+        for k in 0..120 {
+            let t = k as f64 * dt;
+            let pose = Se3 { rot: Matrix3::identity(), trans: Vector3::new(BELT * t, y, 0.0) };
+            let targets = [FootTarget { pose, velocity: Motion::new(Vector3::new(BELT, 0.0, 0.0), Vector3::zeros()), acceleration: Motion::zero() }];
+            let (qr, vr) = (q.clone(), v.clone());
+            let r = StepReference { targets: &targets, expected: &[weight], q: &qr, v: &vr, a: &zero };
+            sim.observe(&model, &mut data, t, &q, &v, &r).unwrap();
+            let (w0, v0) = (sim.contact_output.body_wrenches[1].to_vector(), data.o_v[1].to_vector());
+            sim.advance(&model, &mut data, t, &mut q, &mut v, &r).unwrap();
+            osc_core::forward_kinematics_velocity(&model, &mut data, &q, &v).unwrap();
+            let v1 = data.o_v[1].to_vector();
+            let predicted = w0 + sim.d_x[1] * (v1 * dt) + sim.d_v[1] * (v1 - v0) + sim.d_belt[1];
+            sim.contact.evaluate(&model, &data, &sim.contact_state, &mut sim.contact_output).unwrap();
+            let actual = sim.contact_output.body_wrenches[1].to_vector();
+            if k > 10 {
+                worst = worst.max((predicted.fixed_rows::<3>(0) - actual.fixed_rows::<3>(0)).norm());
+            }
+        }
+        assert!(worst < 0.05, "linearised contact force off by {worst} N at the step's end");
+    }
+
+    #[test]
+    fn with_the_models_wrench_fed_forward_the_feet_follow_whatever_the_contact_does() {
+        // Pressed 1 mm below where the law carries the weight and told nothing about it: the
+        // model's wrench fed forward keeps the foot on its target; the measured (here: none) does not.
+        let law = AndersonLaw::default();
+        let y = law.static_height(MASS * 9.80665 / 4.0) + 0.01 - 1e-3;
+        let (_, worst) = ride(ExpectedWrench::Model, y, Force::zero(), 300);
+        assert!(worst < 1e-6, "foot error {worst} m");
+        let (_, worst) = ride(ExpectedWrench::Measured, y, Force::zero(), 300);
+        assert!(worst > 1e-5, "foot error {worst} m");
+    }
+}
