@@ -31,7 +31,8 @@ fn grf_settings() -> TrackSettingsBuilder {
 
 /// The defaults, changed by the environment for exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp,
 /// s⁻²>, OSC_EXPECTED=model, OSC_REF_WEIGHT=<W>, OSC_TRANSITION=<window s>,<weight>,
-/// OSC_DISTAL_KP=<N·m/rad>, OSC_PELVIS=<translation Kp N/m>,<rotation Kp N·m/rad>.
+/// OSC_DISTAL_KP=<joint-tracking units>, OSC_PELVIS=<translation Kp N/m>,<rotation Kp N·m/rad>,
+/// OSC_DECOUPLED=1 (the dynamically decoupled joint tracking).
 fn explored() -> TrackSettingsBuilder {
     let env = |k: &str| std::env::var(k).ok();
     let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
@@ -48,6 +49,9 @@ fn explored() -> TrackSettingsBuilder {
         {
             c.coordinate_gains.push(CoordinateGains { coordinate: n.into(), kp, kv: 2.0 * (kp * m).sqrt() });
         }
+    }
+    if env("OSC_DECOUPLED").is_some() {
+        c.joint_tracking = JointTracking::Decoupled;
     }
     builder = builder.controller(c);
     if env("OSC_EXPECTED").as_deref() == Some("model") {

@@ -3,7 +3,13 @@
 //! The tracking controller of Thelen & Anderson (METHOD §3–4): the feet follow their target
 //! trajectories by operational space control, the measured joint angles are tracked by torques
 //! projected into the dynamically consistent null space, and the generalized forces of the root
-//! (pelvis) dofs are the residuals. The forward simulation loop comes with the next step.
+//! (pelvis) dofs are the residuals. [`Simulator`] steps the closed loop with the contact model in
+//! it (linearly implicit); [`track()`] runs the whole pipeline on OpenSim data.
+//!
+//! What the controller takes as the ground's action on the feet is [`ExpectedWrench`]: the
+//! measured wrench (METHOD §3, default; the contact torque on the distal dofs such as the MTPs,
+//! which a wrench on the foot frame cannot reach, from the model) or the contact model's at the
+//! current state. Joint gains may differ per coordinate ([`CoordinateGains`]).
 
 pub mod controller;
 pub mod dense_lu;

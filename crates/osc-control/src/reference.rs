@@ -56,7 +56,7 @@ fn hermite3(b: &[[f64; 6]; 3], h: f64, x: [Vector3<f64>; 6]) -> [Vector3<f64>; 3
 }
 
 /// Smooth differentiation of a foot's pose trajectory on a uniform grid, as
-/// [`osc_opt::differentiate`] (quintic splines on the position and on the rotation vector of a
+/// [`osc_opt::differentiate()`] (quintic splines on the position and on the rotation vector of a
 /// chart centred on the middle sample's rotation), but with per-sample data weights `w`: the
 /// spline minimises `Σ w_k |x_k − s(t_k)|² + p ∫ |s⁽³⁾|²` with `p` set for `cutoff_hz` at unit
 /// weight. Large weights on the loaded samples keep the smoothed poses on the solver's (whose

@@ -43,7 +43,7 @@ pub struct TrackSettings {
     pub expected_wrench: ExpectedWrench,
     /// `W` in the data weights `w_k = 1 + W (F_n,k / m g)⁴` of the smoothing splines through the
     /// optimal foot poses (`F_n,k` the foot's measured normal force): 0 (default) smooths all
-    /// samples alike at `differentiation_cutoff`, as [`osc_opt::differentiate`]; large values
+    /// samples alike at `differentiation_cutoff`, as [`osc_opt::differentiate()`]; large values
     /// keep the loaded samples on the solver's poses (whose contact wrench is the measured one)
     /// and smooth only the light ones. The solver's poses jitter from sample to sample (its
     /// deviation-rate box, stalled samples), so on subject01 `W = 10⁶` brings the reference's

@@ -50,7 +50,7 @@ pub struct WallTime {
     pub total: f64,
 }
 
-/// The result of [`crate::track`].
+/// The result of [`crate::track()`].
 #[derive(Clone, Debug)]
 pub struct TrackingResult {
     pub model_name: String,
