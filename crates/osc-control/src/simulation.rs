@@ -13,12 +13,19 @@
 //! loop stiff and nothing else:
 //! - contact: per point the law's partial derivatives ([`osc_contact::PointJacobian`]) mapped to
 //!   the wrench of its body about the world origin as a function of the body's spatial
-//!   displacement and velocity, then `Σ_b J_bᵀ (dt² D_X + dt D_V) J_b` over the contact bodies;
+//!   displacement and velocity, then `Σ_b J_bᵀ (dt² D_X + dt D_V) J_b` over the contact bodies,
+//!   and on the right the shear springs' change as their set points ride the belt over the step
+//!   (`−∂F_t/∂p_t v_belt dt` per point; without it a treadmill stance foot carried at belt speed
+//!   is pushed forward by `k_t |v_belt| dt` per loaded point, 38 N at subject01's 1.13 m/s and
+//!   600 Hz, and the step-start shear settles ~60 N off the measured one);
 //! - foot task feedback: `∂τ/∂q ≈ −Kp Jᵀ Λ J`, `∂τ/∂v ≈ −Kv Jᵀ Λ J`;
 //! - joint tracking in the null space: `−Kp N`, `−Kv N` (PD) or `−Kp N M`, `−Kv N M` (decoupled,
 //!   `N M = M − Jᵀ Λ J`).
-//! Terms left explicit (Coriolis, `∂Λ/∂q`, `J̇ v`) are smooth and slow. The contact state
-//! (Anderson set points) advances once per step after the evaluation at its start. The matrix is
+//!
+//! Terms left explicit (Coriolis, `∂Λ/∂q`, `J̇ v`) are smooth and slow. Under
+//! [`ExpectedWrench::Model`] the controller cancels the contact's generalized forces, taken at
+//! the step's end like the feedback: the contact terms then cancel from the matrix. The contact
+//! state (Anderson set points) advances once per step after the evaluation at its start. The matrix is
 //! factorised by a dense LU (it is not symmetric); the cost is a few microseconds at nv = 20.
 //! The step-halving study in `tests/track_convergence.rs` measures the order and the error at
 //! the default step; `benches/tracking.rs` the cost.
@@ -30,7 +37,30 @@ use crate::settings::JointTracking;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector6};
 use osc_contact::{ContactModel, ContactOutput, ContactState};
 use osc_core::spatial::{skew, Force};
-use osc_core::{get_frame_placement, integrate, Data, Model};
+use osc_core::{get_frame_placement, integrate, Data, FrameId, Model};
+
+/// Dofs that move a contact body but no foot frame (gait2392: the MTP joints), ascending.
+pub fn distal_dofs(model: &Model, contact: &ContactModel, frames: &[FrameId]) -> Vec<usize> {
+    let nv = model.nv();
+    let mark = |j: usize, on: &mut Vec<bool>| {
+        let jm = model.joint(j);
+        if jm.nv > 0 {
+            let last = jm.idx_v + jm.nv - 1;
+            on[jm.idx_v..=last].iter_mut().for_each(|x| *x = true);
+            model.dof_ancestors(last).iter().for_each(|&k| on[k] = true);
+        }
+    };
+    let (mut supporting, mut moving) = (vec![false; nv], vec![false; nv]);
+    for f in frames {
+        if let Ok(frame) = model.frame(*f) {
+            mark(frame.joint, &mut supporting);
+        }
+    }
+    for p in contact.points() {
+        mark(p.joint, &mut moving);
+    }
+    (0..nv).filter(|&k| moving[k] && !supporting[k]).collect()
+}
 
 /// Limits beyond which a run is declared diverged, and the step size.
 #[derive(Clone, Debug, PartialEq)]
@@ -81,13 +111,47 @@ pub struct Simulator {
     step_q: Vec<f64>,
     jtlj: DMatrix<f64>,
     lj: DMatrix<f64>,
+    /// The controller's part of the step matrix (`−dt ∂τ/∂v − dt² ∂τ/∂q`) and of its right-hand
+    /// side, for [`Simulator::applied`].
+    ctrl_matrix: DMatrix<f64>,
+    ctrl_rhs: Vec<f64>,
+    /// `[nv]` the generalized forces the controller applied over the last step: its torques at
+    /// the step's end as the linearly implicit step integrates them (the recorded `τ` of the
+    /// controller is their value at the step's start). Its root-joint entries are the residuals.
+    pub applied: DVector<f64>,
     d_x: Vec<Matrix6<f64>>,
     d_v: Vec<Matrix6<f64>>,
+    /// Per contact body, the change of its contact wrench over a step from the set points'
+    /// motion with the belt (world axes, about the world origin).
+    d_belt: Vec<Vector6<f64>>,
     /// Contact bodies (joint indices) and the dofs that move each.
     contact_joints: Vec<(usize, Vec<usize>)>,
     ks: Vec<Vector6<f64>>,
     task_rate: Vec<f64>,
     joint_rate: Vec<f64>,
+    /// Dofs that move a contact body but no foot frame (the toes' MTP joints).
+    distal_dofs: Vec<usize>,
+    expected_wrench: ExpectedWrench,
+    /// `[nfeet]` zero wrenches (the controller's `ŵ` under [`ExpectedWrench::Model`]).
+    no_wrench: Vec<Force>,
+}
+
+/// What the controller takes as the ground's action on the feet (METHOD §3's `ŵ`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ExpectedWrench {
+    /// The measured ground wrench on each foot frame (paper eq 8, METHOD §3), from the step's
+    /// reference; the contact model's generalized forces on the *distal* dofs (those that move a
+    /// contact body but no foot frame: gait2392's MTP joints) are compensated from the model,
+    /// because a wrench on the foot frame cannot say how much of it the toes carry. Without that
+    /// the toes' contact moment on the MTP joint acts on the feet through the inertia coupling
+    /// unopposed (subject01: 23 → 10 % BW GRF error on the right foot).
+    #[default]
+    Measured,
+    /// The contact model's generalized forces at the current state, all of them: the closed loop
+    /// then gives `J v̇ + J̇ v = a*` whatever the contact does, the feet follow their reference
+    /// and the simulated GRF is the contact model's along it (it equals the measured one as
+    /// far as the reference does; the residuals take the difference). A departure from METHOD §3.
+    Model,
 }
 
 impl Simulator {
@@ -112,10 +176,11 @@ impl Simulator {
         }
         let nv = model.nv();
         let task_dim = controller.task().dim();
+        let controller_feet = controller.task().frames().len();
         let mut joints: Vec<usize> = contact.points().iter().map(|p| p.joint).collect();
         joints.sort_unstable();
         joints.dedup();
-        let contact_joints = joints
+        let contact_joints: Vec<(usize, Vec<usize>)> = joints
             .into_iter()
             .filter(|&j| j > 0)
             .map(|j| {
@@ -128,6 +193,7 @@ impl Simulator {
                 (j, dofs)
             })
             .collect();
+        let distal_dofs = distal_dofs(model, &contact, controller.task().frames());
         let contact_state = contact.new_state(model, data)?;
         let contact_output = ContactOutput::new(&contact);
         Ok(Simulator {
@@ -144,13 +210,34 @@ impl Simulator {
             step_q: vec![0.0; model.nq()],
             jtlj: DMatrix::zeros(nv, nv),
             lj: DMatrix::zeros(task_dim, nv),
+            ctrl_matrix: DMatrix::zeros(nv, nv),
+            ctrl_rhs: vec![0.0; nv],
+            applied: DVector::zeros(nv),
             d_x: vec![Matrix6::zeros(); model.njoints()],
             d_v: vec![Matrix6::zeros(); model.njoints()],
+            d_belt: vec![Vector6::zeros(); model.njoints()],
             contact_joints,
             ks: vec![Vector6::zeros(); nv],
             task_rate: vec![0.0; task_dim],
             joint_rate: vec![0.0; nv],
+            distal_dofs,
+            expected_wrench: ExpectedWrench::Measured,
+            no_wrench: vec![Force::zero(); controller_feet],
         })
+    }
+
+    /// The controller's `ŵ` from now on (default [`ExpectedWrench::Measured`]).
+    pub fn set_expected_wrench(&mut self, e: ExpectedWrench) {
+        self.expected_wrench = e;
+    }
+
+    pub fn expected_wrench(&self) -> ExpectedWrench {
+        self.expected_wrench
+    }
+
+    /// The distal dofs: those that move a contact body but no foot frame (ascending).
+    pub fn distal_dofs(&self) -> &[usize] {
+        &self.distal_dofs
     }
 
     /// One step from `(q, v)` at time `t` (for error messages): updates `q`, `v` and the contact
@@ -182,13 +269,22 @@ impl Simulator {
     ) -> Result<(), ControlError> {
         let dt = self.settings.dt;
         let nv = model.nv();
-        self.linearise_contact();
+        if self.expected_wrench == ExpectedWrench::Measured {
+            self.linearise_contact();
+        }
         self.assemble(model, data, v, reference);
         self.pivot_ratio = self.lu.factorize();
         if self.pivot_ratio == 0.0 {
             return Err(ControlError::Diverged { time: t, cause: "the step matrix is singular".into() });
         }
         self.lu.solve(&mut self.rhs, &mut self.scratch);
+        for r in 0..nv {
+            let mut f = self.controller.tau[r] + self.ctrl_rhs[r];
+            for c in 0..nv {
+                f -= self.ctrl_matrix[(r, c)] * self.rhs[c];
+            }
+            self.applied[r] = f;
+        }
         for k in 0..nv {
             let a = self.rhs[k];
             if !a.is_finite() {
@@ -221,8 +317,37 @@ impl Simulator {
         v: &[f64],
         reference: &StepReference,
     ) -> Result<(), ControlError> {
-        self.controller.compute(model, data, q, v, reference.targets, reference.expected, (reference.q, reference.v, reference.a))?;
+        let expected = match self.expected_wrench {
+            ExpectedWrench::Measured => reference.expected,
+            ExpectedWrench::Model => {
+                if self.no_wrench.len() != reference.expected.len() {
+                    let nt = self.controller.task().frames().len();
+                    return Err(ControlError::WrongCount { what: "expected wrenches", expected: nt, got: reference.expected.len() });
+                }
+                &self.no_wrench[..]
+            }
+        };
+        self.controller.compute(model, data, q, v, reference.targets, expected, (reference.q, reference.v, reference.a))?;
         self.contact.evaluate(model, data, &self.contact_state, &mut self.contact_output)?;
+        // The contact's generalized forces the controller compensates from the model: all of
+        // them (Model), or those on the distal dofs, which the measured wrench on the foot
+        // frame cannot reach (Measured).
+        let tau_c = &self.contact_output.tau;
+        let c = &mut self.controller;
+        match self.expected_wrench {
+            ExpectedWrench::Model => {
+                for k in 0..model.nv() {
+                    c.tau[k] -= tau_c[k];
+                    c.tau_task[k] -= tau_c[k];
+                }
+            }
+            ExpectedWrench::Measured => {
+                for &k in &self.distal_dofs {
+                    c.tau[k] -= tau_c[k];
+                    c.tau_task[k] -= tau_c[k];
+                }
+            }
+        }
         self.check_contact(model, data, t, reference.targets)
     }
 
@@ -264,10 +389,14 @@ impl Simulator {
         for (j, _) in &self.contact_joints {
             self.d_x[*j] = Matrix6::zeros();
             self.d_v[*j] = Matrix6::zeros();
+            self.d_belt[*j] = Vector6::zeros();
         }
         let ground = self.contact.ground();
         let n = *ground.normal();
         let p = Matrix3::identity() - n * n.transpose();
+        // The set points move with the belt over the step (`advance_state`): the shear spring at
+        // the step's end pulls towards `p0 + v_belt dt`, i.e. `−∂F_t/∂p_t · v_belt dt` more.
+        let belt_step = p * ground.belt_velocity() * self.settings.dt;
         let law = self.contact.law();
         for (i, pt) in self.contact.points().iter().enumerate() {
             let pc = &self.contact_output.points[i];
@@ -290,6 +419,10 @@ impl Simulator {
             { let mut blk = dv.fixed_view_mut::<3, 6>(0, 0); blk += bu; }
             let arm_u = xs * bu;
             { let mut blk = dv.fixed_view_mut::<3, 6>(3, 0); blk += arm_u; }
+            let f_belt = -(jac.dt_dpos * belt_step);
+            let db = &mut self.d_belt[pt.joint];
+            { let mut blk = db.fixed_rows_mut::<3>(0); blk += f_belt; }
+            { let mut blk = db.fixed_rows_mut::<3>(3); blk += x.cross(&f_belt); }
         }
     }
 
@@ -307,7 +440,6 @@ impl Simulator {
         let jtlj = &self.jtlj;
         let a_mat = self.lu.matrix_mut();
         let (ckv, ckp) = (dt * s.foot_kv + dt * dt * s.foot_kp, dt * s.foot_kp);
-        let (jkv, jkp) = (dt * s.joint_kv + dt * dt * s.joint_kp, dt * s.joint_kp);
         let tau = &self.controller.tau;
         let tau_c = &self.contact_output.tau;
         // The feedback evaluated at the step's end against the reference at the step's end:
@@ -321,13 +453,14 @@ impl Simulator {
                 self.task_rate[row] = ckp * (vr[r] - jv) + dt * s.foot_kv * ar[r];
             }
         }
+        let (jkp, jkv) = self.controller.joint_gains();
         for k in 0..nv {
-            self.joint_rate[k] = jkp * (reference.v[k] - v[k]) + dt * s.joint_kv * reference.a[k];
+            self.joint_rate[k] = dt * jkp[k] * (reference.v[k] - v[k]) + dt * jkv[k] * reference.a[k];
         }
         for r in 0..nv {
-            let mut rhs = tau[r] + tau_c[r] - data.nle[r];
+            let mut ctrl_rhs = 0.0;
             for b in 0..m {
-                rhs += self.lj[(b, r)] * self.task_rate[b];
+                ctrl_rhs += self.lj[(b, r)] * self.task_rate[b];
             }
             for c in 0..nv {
                 let mm = data.mass_matrix[(r, c)];
@@ -342,15 +475,24 @@ impl Simulator {
                     }
                     JointTracking::Decoupled => mm - jtlj[(r, c)],
                 };
-                a_mat[(r, c)] = mm + ckv * jtlj[(r, c)] + jkv * nj;
-                rhs += nj * self.joint_rate[c];
+                let ctrl = ckv * jtlj[(r, c)] + (dt * jkv[c] + dt * dt * jkp[c]) * nj;
+                self.ctrl_matrix[(r, c)] = ctrl;
+                a_mat[(r, c)] = mm + ctrl;
+                ctrl_rhs += nj * self.joint_rate[c];
             }
-            self.rhs[r] = rhs;
+            self.ctrl_rhs[r] = ctrl_rhs;
+            self.rhs[r] = tau[r] + tau_c[r] - data.nle[r] + ctrl_rhs;
         }
         // Contact: −Σ_b J_bᵀ (dt² D_X + dt D_V) J_b, and dt J_bᵀ D_X V_b on the right.
+        // With the model's wrench fed forward the closed loop does not depend on the contact: its
+        // compensation, like the feedback above, is taken at the step's end, and the contact's
+        // stiffness cancels from the step matrix.
+        if self.expected_wrench == ExpectedWrench::Model {
+            return;
+        }
         for (jb, dofs) in &self.contact_joints {
             let k = self.d_x[*jb] * (dt * dt) + self.d_v[*jb] * dt;
-            let dxv = self.d_x[*jb] * data.o_v[*jb].to_vector() * dt;
+            let dxv = self.d_x[*jb] * data.o_v[*jb].to_vector() * dt + self.d_belt[*jb];
             for &b in dofs {
                 self.ks[b] = k * data.o_s[b].to_vector();
             }
@@ -362,5 +504,127 @@ impl Simulator {
                 self.rhs[a] += sa6.dot(&dxv);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::settings::ControllerSettings;
+    use osc_contact::{AndersonLaw, FootSpec, Ground, PointSpec};
+    use osc_core::spatial::{Inertia, Motion, Se3, Vector3};
+    use osc_core::{forward_kinematics, JointKind, ModelBuilder};
+
+    const BELT: f64 = -1.13;
+    const MASS: f64 = 1.2;
+
+    /// A free-floating foot with four sole points 1 cm below its origin, on a y-up belt.
+    fn foot() -> (Model, ContactModel, FrameId) {
+        let mut b = ModelBuilder::new("foot");
+        b.gravity(Vector3::new(0.0, -9.80665, 0.0));
+        let inertia = Inertia::from_com(MASS, Vector3::new(0.1, 0.0, 0.0), Matrix3::from_diagonal_element(4e-3));
+        let body = b.add_joint(ModelBuilder::WORLD, "foot", JointKind::FreeFlyer, Se3::identity(), inertia).unwrap();
+        b.add_frame("calcn", body, Se3::identity()).unwrap();
+        let model = b.build().unwrap();
+        let sole = [[0.02, -0.01, -0.03], [0.02, -0.01, 0.03], [0.18, -0.01, -0.04], [0.18, -0.01, 0.04]];
+        let points = sole.iter().map(|p| PointSpec::new("calcn", *p)).collect();
+        let ground = Ground::new(Vector3::zeros(), Vector3::y(), Vector3::new(BELT, 0.0, 0.0)).unwrap();
+        let contact = ContactModel::builder()
+            .law(AndersonLaw::default())
+            .ground(ground)
+            .foot(FootSpec::explicit("foot", "calcn", points))
+            .build(&model)
+            .unwrap();
+        let frame = model.frame_id("calcn").unwrap();
+        (model, contact, frame)
+    }
+
+    /// Runs `steps` steps of the foot carried by the belt at height `y` (its points `y − 1 cm`
+    /// above the ground), `expected` fed forward; returns the mean fore-aft contact force over the
+    /// last half and the largest foot position error.
+    fn ride(mode: ExpectedWrench, y: f64, expected: Force, steps: usize) -> (f64, f64) {
+        let (model, contact, frame) = foot();
+        let mut data = Data::new(&model);
+        let mut q = model.neutral();
+        q[1] = y;
+        let mut v = vec![0.0; model.nv()];
+        v[0] = BELT;
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        let controller = OscController::new(&model, &[frame], ControllerSettings::builder().foot_gains(3e4, None).build().unwrap()).unwrap();
+        let mut sim = Simulator::new(&model, &data, controller, contact, SimulationSettings::default()).unwrap();
+        sim.set_expected_wrench(mode);
+        let dt = sim.settings.dt;
+        let (mut fx, mut n, mut worst) = (0.0, 0, 0.0f64);
+        let zero = vec![0.0; model.nv()];
+        for k in 0..steps {
+            let t = k as f64 * dt;
+            let pose = Se3 { rot: Matrix3::identity(), trans: Vector3::new(BELT * t, y, 0.0) };
+            let targets = [FootTarget { pose, velocity: Motion::new(Vector3::new(BELT, 0.0, 0.0), Vector3::zeros()), acceleration: Motion::zero() }];
+            let (qr, vr) = (q.clone(), v.clone());
+            let r = StepReference { targets: &targets, expected: &[expected], q: &qr, v: &vr, a: &zero };
+            sim.observe(&model, &mut data, t, &q, &v, &r).unwrap();
+            let x = get_frame_placement(&model, &data, frame).unwrap();
+            worst = worst.max((x.trans - pose.trans).norm());
+            if k >= steps / 2 {
+                fx += sim.contact_output.feet[0].wrench.lin.x;
+                n += 1;
+            }
+            sim.advance(&model, &mut data, t, &mut q, &mut v, &r).unwrap();
+        }
+        (fx / n as f64, worst)
+    }
+
+    #[test]
+    fn the_steps_contact_linearisation_predicts_the_contact_at_the_steps_end_on_a_belt() {
+        // A foot carried by the belt at the height where the law carries its weight. The step
+        // integrates the contact wrench linearised to its end, `w + D_X dt V⁺ + D_V (V⁺ − V)`
+        // plus the set points' ride with the belt; that must be the wrench the contact model
+        // gives at the step's end with the advanced state. Without the belt term it missed it
+        // by k_t |v_belt| dt = 38 N per sticking point, fore-aft.
+        let (model, contact, frame) = foot();
+        let y = AndersonLaw::default().static_height(MASS * 9.80665 / 4.0) + 0.01;
+        let weight = Force::new(Vector3::new(0.0, MASS * 9.80665, 0.0), Vector3::zeros());
+        let mut data = Data::new(&model);
+        let mut q = model.neutral();
+        q[1] = y;
+        let mut v = vec![0.0; model.nv()];
+        v[0] = BELT;
+        forward_kinematics(&model, &mut data, &q).unwrap();
+        let controller = OscController::new(&model, &[frame], ControllerSettings::builder().foot_gains(3e4, None).build().unwrap()).unwrap();
+        let mut sim = Simulator::new(&model, &data, controller, contact, SimulationSettings::default()).unwrap();
+        let dt = sim.settings.dt;
+        let zero = vec![0.0; model.nv()];
+        let mut worst = 0.0f64;
+        for k in 0..120 {
+            let t = k as f64 * dt;
+            let pose = Se3 { rot: Matrix3::identity(), trans: Vector3::new(BELT * t, y, 0.0) };
+            let targets = [FootTarget { pose, velocity: Motion::new(Vector3::new(BELT, 0.0, 0.0), Vector3::zeros()), acceleration: Motion::zero() }];
+            let (qr, vr) = (q.clone(), v.clone());
+            let r = StepReference { targets: &targets, expected: &[weight], q: &qr, v: &vr, a: &zero };
+            sim.observe(&model, &mut data, t, &q, &v, &r).unwrap();
+            let (w0, v0) = (sim.contact_output.body_wrenches[1].to_vector(), data.o_v[1].to_vector());
+            sim.advance(&model, &mut data, t, &mut q, &mut v, &r).unwrap();
+            osc_core::forward_kinematics_velocity(&model, &mut data, &q, &v).unwrap();
+            let v1 = data.o_v[1].to_vector();
+            let predicted = w0 + sim.d_x[1] * (v1 * dt) + sim.d_v[1] * (v1 - v0) + sim.d_belt[1];
+            sim.contact.evaluate(&model, &data, &sim.contact_state, &mut sim.contact_output).unwrap();
+            let actual = sim.contact_output.body_wrenches[1].to_vector();
+            if k > 10 {
+                worst = worst.max((predicted.fixed_rows::<3>(0) - actual.fixed_rows::<3>(0)).norm());
+            }
+        }
+        assert!(worst < 0.05, "linearised contact force off by {worst} N at the step's end");
+    }
+
+    #[test]
+    fn with_the_models_wrench_fed_forward_the_feet_follow_whatever_the_contact_does() {
+        // Pressed 1 mm below where the law carries the weight and told nothing about it: the
+        // model's wrench fed forward keeps the foot on its target; the measured (here: none) does not.
+        let law = AndersonLaw::default();
+        let y = law.static_height(MASS * 9.80665 / 4.0) + 0.01 - 1e-3;
+        let (_, worst) = ride(ExpectedWrench::Model, y, Force::zero(), 300);
+        assert!(worst < 1e-6, "foot error {worst} m");
+        let (_, worst) = ride(ExpectedWrench::Measured, y, Force::zero(), 300);
+        assert!(worst > 1e-5, "foot error {worst} m");
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::error::ControlError;
 use crate::settings::{ControllerSettings, JointTracking};
-use crate::simulation::SimulationSettings;
+use crate::simulation::{ExpectedWrench, SimulationSettings};
 use osc_contact::ContactLaw;
 use osc_core::spatial::Vector3;
 
@@ -15,7 +15,11 @@ use osc_core::spatial::Vector3;
 /// simulation step per sample, a 6 Hz low-pass of the measured
 /// coordinates (OpenSim ID's), the ground height estimated from the measured COP, and 0.1 s of
 /// simulation before the analysed range (when the data have it) so that the start-up transient
-/// is over when the metrics begin.
+/// is over when the metrics begin. The controller's expected wrench is the measured one
+/// ([`ExpectedWrench::Measured`], METHOD §3), the reference is the optimal feet smoothed at
+/// `differentiation_cutoff` with no load weighting (`reference_load_weight = 0`) but free to
+/// leave the optimal poses within 40 ms of the stance/swing switches (`reference_transition`), and the
+/// distal joints (the MTPs) are tracked with `Kp = 10⁴` (`distal_joint_kp`).
 #[derive(Clone, Debug)]
 pub struct TrackSettings {
     pub optimisation: osc_opt::Settings,
@@ -35,6 +39,32 @@ pub struct TrackSettings {
     pub stance_threshold: f64,
     /// A contact point counts as loaded (for sliding and penetration) above this normal force \[N\].
     pub loaded_point_threshold: f64,
+    /// The controller's `ŵ` (default: the measured wrench, METHOD §3).
+    pub expected_wrench: ExpectedWrench,
+    /// `W` in the data weights `w_k = 1 + W (F_n,k / m g)⁴` of the smoothing splines through the
+    /// optimal foot poses (`F_n,k` the foot's measured normal force): 0 (default) smooths all
+    /// samples alike at `differentiation_cutoff`, as [`osc_opt::differentiate()`]; large values
+    /// keep the loaded samples on the solver's poses (whose contact wrench is the measured one)
+    /// and smooth only the light ones. The solver's poses jitter from sample to sample (its
+    /// deviation-rate box, stalled samples), so on subject01 `W = 10⁶` brings the reference's
+    /// own GRF error from 13 / 5 % BW to 1.8 / 1.1 % BW but raises the residual peaks ~8-fold.
+    pub reference_load_weight: f64,
+    /// `(window, weight)`: the smoothing splines' data weights are multiplied by `weight` within
+    /// `window` \[s\] of each stance/swing switch of the foot (default `(0.04, 0.01)`; `(0, 1)`:
+    /// off). The optimal feet jump there in one sample (swing: the measured pose; stance: pressed
+    /// into the belt and carried with it; subject01: 13 mm down at the right heel strike, 38 mm at
+    /// the toe-offs); at uniform weights the spline spreads the jump into the stance, where the
+    /// stiff contact turns it into GRF error, and into the accelerations (residual and hip
+    /// torque spikes). Subject01, against uniform weights: reference GRF error 13.4 / 5.2 →
+    /// 6.9 / 3.9 % BW, residual force peak 1.6 → 1.1 kN, hip-flexion torque correlation with ID
+    /// 0.64 / 0.36 → 0.72 / 0.63.
+    pub reference_transition: (f64, f64),
+    /// Joint-tracking `Kp` of the distal dofs, which move a contact body but no foot frame
+    /// (gait2392: the MTP joints), in the joint tracking's units (N·m/rad for the PD); `Kv = 2√Kp`.
+    /// `None`: the controller's common gains. Coordinates named in the controller's
+    /// `coordinate_gains` keep their own. Default `10⁴`: the toes carry the stiff contact and the
+    /// optimal feet hold the MTP at the measured angle.
+    pub distal_joint_kp: Option<f64>,
 }
 
 impl Default for TrackSettings {
@@ -54,6 +84,10 @@ impl Default for TrackSettings {
             settle_time: 0.1,
             stance_threshold: 20.0,
             loaded_point_threshold: 10.0,
+            expected_wrench: ExpectedWrench::Measured,
+            reference_load_weight: 0.0,
+            reference_transition: (0.04, 0.01),
+            distal_joint_kp: Some(1.0e4),
         }
     }
 }
@@ -127,6 +161,22 @@ impl TrackSettingsBuilder {
         self.s.stance_threshold = n;
         self
     }
+    pub fn expected_wrench(mut self, e: ExpectedWrench) -> Self {
+        self.s.expected_wrench = e;
+        self
+    }
+    pub fn reference_load_weight(mut self, w: f64) -> Self {
+        self.s.reference_load_weight = w;
+        self
+    }
+    pub fn reference_transition(mut self, window: f64, weight: f64) -> Self {
+        self.s.reference_transition = (window, weight);
+        self
+    }
+    pub fn distal_joint_kp(mut self, kp: Option<f64>) -> Self {
+        self.s.distal_joint_kp = kp;
+        self
+    }
 
     pub fn build(mut self) -> Result<TrackSettings, ControlError> {
         self.s.optimisation = self.opt.build()?;
@@ -138,10 +188,19 @@ impl TrackSettingsBuilder {
             ("settle_time", s.settle_time),
             ("stance_threshold", s.stance_threshold),
             ("loaded_point_threshold", s.loaded_point_threshold),
+            ("reference_load_weight", s.reference_load_weight),
+            ("distal_joint_kp", s.distal_joint_kp.unwrap_or(0.0)),
         ] {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(ControlError::InvalidSetting { name, value, reason: "must be finite and ≥ 0" });
             }
+        }
+        let (window, weight) = s.reference_transition;
+        if !(window.is_finite() && window >= 0.0) {
+            return Err(ControlError::InvalidSetting { name: "reference transition window", value: window, reason: "must be finite and ≥ 0" });
+        }
+        if !(weight > 0.0 && weight <= 1.0) {
+            return Err(ControlError::InvalidSetting { name: "reference transition weight", value: weight, reason: "must be in (0, 1]" });
         }
         if let Some(hz) = s.lowpass_hz {
             if !(hz.is_finite() && hz > 0.0) {
@@ -154,5 +213,27 @@ impl TrackSettingsBuilder {
             }
         }
         Ok(self.s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_new_settings_have_their_documented_defaults_and_are_validated() {
+        let s = TrackSettings::builder().build().unwrap();
+        assert_eq!(s.expected_wrench, ExpectedWrench::Measured);
+        assert_eq!((s.reference_load_weight, s.distal_joint_kp, s.reference_transition), (0.0, Some(1.0e4), (0.04, 0.01)));
+        for (w, e) in [(-0.1, 0.5), (f64::NAN, 0.5), (0.04, 0.0), (0.04, 1.5), (0.04, f64::NAN)] {
+            assert!(TrackSettings::builder().reference_transition(w, e).build().is_err(), "{w} {e}");
+        }
+        assert!(TrackSettings::builder().reference_transition(0.0, 1.0).build().is_ok());
+        let s = TrackSettings::builder().expected_wrench(ExpectedWrench::Model).reference_load_weight(1e6).distal_joint_kp(None).build().unwrap();
+        assert_eq!((s.expected_wrench, s.reference_load_weight, s.distal_joint_kp), (ExpectedWrench::Model, 1e6, None));
+        for (w, kp) in [(-1.0, None), (f64::NAN, None), (0.0, Some(-1.0)), (0.0, Some(f64::INFINITY))] {
+            let r = TrackSettings::builder().reference_load_weight(w).distal_joint_kp(kp).build();
+            assert!(matches!(r, Err(ControlError::InvalidSetting { .. })), "{w} {kp:?}");
+        }
     }
 }
