@@ -137,8 +137,6 @@ fn joint_angles_and_feet_converge_at_first_order() {
 }
 
 #[test]
-#[ignore = "not met: the GRF's observed order is 0.57 from dt, dt/2, dt/4 (RMS differences 27.2, 18.4 N) and 0.86 \
-            from dt/2…dt/8 (10.1 N): not yet asymptotic at the default step (heel strikes and the exponential law)"]
 fn the_grf_converges_at_first_order() {
     assert_first_order(&[3]);
 }
@@ -149,9 +147,10 @@ fn the_default_step_joint_angle_error_is_a_tenth_of_the_threshold() {
 }
 
 #[test]
-#[ignore = "not met: at dt = 1/600 s the foot position error is 1.05 mm (bound 0.2 mm; about half the 2 mm tracking \
-            threshold), the foot orientation error 0.37° (bound 0.1°) and the GRF error 84 N = 11.8 % BW (bound 1.4 N = \
-            0.2 % BW); the joint angle error is 0.13° (bound 0.3°)"]
+#[ignore = "not met (after the controller fixes): at dt = 1/600 s the foot position error is 0.21 mm (bound 0.2 mm) and \
+            the GRF error 9.0 N = 1.2 % BW (bound 1.4 N = 0.2 % BW); joint angles 0.044° and foot orientations 0.072° \
+            are within their bounds. From dt/2 on the differences stop shrinking (0.011 → 0.028°, 2.2 → 6.2 N): a floor \
+            of about 0.1 mm and 5 N that the step does not set (stick–slip of the shear springs)"]
 fn the_default_step_foot_and_grf_errors_are_a_tenth_of_the_thresholds() {
     assert_default_step_error(&[1, 2, 3]);
 }
@@ -246,9 +245,6 @@ fn a_simulator_step_accelerates_the_feet_as_desired_when_the_contact_wrench_is_t
 }
 
 #[test]
-#[ignore = "not met by the tracker's contact model: the toe points (266 N at 1.0 s, 1011 N at 1.3 s) load the mtp \
-            joint (11.6 and 27.7 N·m), which the expected wrench on calcn cannot express; J v̇ + J̇v departs from a* by \
-            0.93 and 2.2 relative to |a*| (1.6e3 and 3.8e3 m/s²) at every step down to dt → 0"]
 fn a_simulator_step_accelerates_the_feet_as_desired_with_the_toes_on_their_own_body() {
     let Some((trial, settings, runs)) = runs() else { return };
     let model = &trial.osim.model;
