@@ -5,7 +5,8 @@ use crate::errors::{core_error, error, input_error, io_error, table_error, type_
 use crate::model::PyModel;
 use crate::opensim::{as_path, load_external, read_time_range, PyExternalLoads, PyTable};
 use numpy::{PyArray1, PyArray2};
-use osc_control::{ControlError, ControllerSettings, TrackSettings, TrackingResult};
+use crate::contact::read_law;
+use osc_control::{ControlError, ControllerSettings, CoordinateGains, ExpectedWrench, JointTracking, TrackSettings, TrackingResult};
 use osc_core::spatial::Vector3;
 use osc_io::inverse_dynamics::AppliedLoads;
 use pyo3::prelude::*;
@@ -31,19 +32,56 @@ pub fn control_error(py: Python<'_>, e: ControlError) -> PyErr {
     }
 }
 
-const SETTING_KEYS: [&str; 8] =
-    ["belt_velocity", "ground_height", "sample_rate", "lowpass_hz", "law", "sole_depth", "foot_kp", "substeps"];
+const SETTING_KEYS: [&str; 21] = [
+    "belt_velocity",
+    "ground_height",
+    "sample_rate",
+    "lowpass_hz",
+    "law",
+    "law_parameters",
+    "sole_depth",
+    "substeps",
+    "settle_time",
+    "stance_threshold",
+    "foot_kp",
+    "foot_kv",
+    "joint_kp",
+    "joint_kv",
+    "joint_tracking",
+    "coordinate_gains",
+    "task_damping",
+    "expected_wrench",
+    "reference_load_weight",
+    "reference_transition",
+    "distal_joint_kp",
+];
 
+/// `TrackSettings` from the `settings` dict (None: the defaults). Unknown keys, wrong types and
+/// values the Rust builders refuse raise InputError naming the key.
 fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResult<TrackSettings> {
     let mut b = TrackSettings::builder();
     let Some(obj) = settings.filter(|s| !s.is_none()) else {
         return b.build().map_err(|e| control_error(py, e));
     };
     let dict = obj.cast::<PyDict>().map_err(|_| input_error(py, format!("settings: expected a dict, got {}", type_name(obj))))?;
+    let mut controller = TrackSettings::default().controller;
+    let (mut foot_kv, mut joint_kv) = (None, None);
+    let mut law_name: Option<String> = None;
+    let mut law_parameters: Option<Bound<'_, PyAny>> = None;
     for (key, value) in dict.iter() {
         let key: String = key.extract().map_err(|_| input_error(py, "settings: keys must be strings"))?;
         let num = |v: &Bound<'_, PyAny>| -> PyResult<f64> {
             v.extract::<f64>().map_err(|_| input_error(py, format!("settings['{key}']: expected a number, got {}", type_name(v))))
+        };
+        let pair = |v: &Bound<'_, PyAny>, what: &str| -> PyResult<(f64, f64)> {
+            let x: Vec<f64> = v.extract().map_err(|_| input_error(py, format!("settings['{key}']: expected {what}")))?;
+            match x[..] {
+                [a, c] => Ok((a, c)),
+                _ => Err(input_error(py, format!("settings['{key}']: expected {what}, got {} numbers", x.len()))),
+            }
+        };
+        let text = |v: &Bound<'_, PyAny>| -> PyResult<String> {
+            v.extract().map_err(|_| input_error(py, format!("settings['{key}']: expected a string, got {}", type_name(v))))
         };
         b = match key.as_str() {
             "belt_velocity" => {
@@ -53,35 +91,95 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 }
                 b.belt_velocity(Vector3::new(v[0], v[1], v[2]))
             }
-            "ground_height" => b.ground_height(Some(num(&value)?)),
+            "ground_height" => b.ground_height(if value.is_none() { None } else { Some(num(&value)?) }),
             "sample_rate" => b.sample_rate(num(&value)?),
             "lowpass_hz" => b.lowpass_hz(if value.is_none() { None } else { Some(num(&value)?) }),
             "sole_depth" => b.sole_depth(num(&value)?),
             "substeps" => b.substeps(value.extract().map_err(|_| input_error(py, "settings['substeps']: expected an integer ≥ 1"))?),
-            "foot_kp" => {
-                let kp = num(&value)?;
-                b.controller(ControllerSettings { foot_kp: kp, foot_kv: 2.0 * kp.max(0.0).sqrt(), ..TrackSettings::default().controller })
-            }
+            "settle_time" => b.settle_time(num(&value)?),
+            "stance_threshold" => b.stance_threshold(num(&value)?),
             "law" => {
-                let name: String = value.extract().map_err(|_| input_error(py, "settings['law']: expected a law name"))?;
-                match name.as_str() {
-                    "anderson" => b.law(osc_contact::AndersonLaw::default()),
-                    "gerritsen" => b.law(osc_contact::GerritsenLaw::default()),
-                    "hunt_crossley" => b.law(osc_contact::HuntCrossleyLaw::default()),
-                    other => {
-                        return Err(input_error(
-                            py,
-                            format!("settings['law']: unknown contact law '{other}' (anderson, gerritsen, hunt_crossley)"),
-                        ))
-                    }
-                }
+                law_name = Some(text(&value)?);
+                b
             }
+            "law_parameters" => {
+                law_parameters = Some(value.clone());
+                b
+            }
+            "foot_kp" => {
+                controller.foot_kp = num(&value)?;
+                b
+            }
+            "foot_kv" => {
+                foot_kv = Some(num(&value)?);
+                b
+            }
+            "joint_kp" => {
+                controller.joint_kp = num(&value)?;
+                b
+            }
+            "joint_kv" => {
+                joint_kv = Some(num(&value)?);
+                b
+            }
+            "task_damping" => {
+                controller.task_damping = num(&value)?;
+                b
+            }
+            "joint_tracking" => {
+                controller.joint_tracking = match text(&value)?.as_str() {
+                    "pd" => JointTracking::Pd,
+                    "decoupled" => JointTracking::Decoupled,
+                    other => return Err(input_error(py, format!("settings['joint_tracking']: unknown '{other}' (pd, decoupled)"))),
+                };
+                b
+            }
+            "coordinate_gains" => {
+                let gains = value.cast::<PyDict>().map_err(|_| {
+                    input_error(py, "settings['coordinate_gains']: expected {coordinate: kp or (kp, kv)}")
+                })?;
+                for (name, g) in gains.iter() {
+                    let name: String = name.extract().map_err(|_| input_error(py, "settings['coordinate_gains']: keys must be coordinate names"))?;
+                    let (kp, kv) = match g.extract::<f64>() {
+                        Ok(kp) => (kp, 2.0 * kp.max(0.0).sqrt()),
+                        Err(_) => pair(&g, "kp or (kp, kv) per coordinate")?,
+                    };
+                    controller.coordinate_gains.push(CoordinateGains { coordinate: name, kp, kv });
+                }
+                b
+            }
+            "expected_wrench" => b.expected_wrench(match text(&value)?.as_str() {
+                "measured" => ExpectedWrench::Measured,
+                "model" => ExpectedWrench::Model,
+                other => return Err(input_error(py, format!("settings['expected_wrench']: unknown '{other}' (measured, model)"))),
+            }),
+            "reference_load_weight" => b.reference_load_weight(num(&value)?),
+            "reference_transition" => {
+                let (window, weight) = pair(&value, "(window s, weight)")?;
+                b.reference_transition(window, weight)
+            }
+            "distal_joint_kp" => b.distal_joint_kp(if value.is_none() { None } else { Some(num(&value)?) }),
             other => {
                 return Err(input_error(py, format!("settings: unknown key '{other}' (known: {})", SETTING_KEYS.join(", "))));
             }
         };
     }
-    b.build().map_err(|e| control_error(py, e))
+    if law_name.is_some() || law_parameters.is_some() {
+        let name = law_name.unwrap_or_else(|| "anderson".into());
+        let law = read_law(py, "settings['law']", &name, "settings['law_parameters']", law_parameters.as_ref())?;
+        b = b.law(law);
+    }
+    // Through the controller's builder, which validates the gains (an unset Kv follows 2√Kp).
+    let mut cb = ControllerSettings::builder()
+        .foot_gains(controller.foot_kp, foot_kv)
+        .joint_gains(controller.joint_kp, joint_kv)
+        .joint_tracking(controller.joint_tracking)
+        .task_damping(controller.task_damping);
+    for g in &controller.coordinate_gains {
+        cb = cb.coordinate_gains(&g.coordinate, g.kp, Some(g.kv));
+    }
+    let controller = cb.build().map_err(|e| control_error(py, e))?;
+    b.controller(controller).build().map_err(|e| control_error(py, e))
 }
 
 fn table_or_path(py: Python<'_>, what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Result<Arc<osc_io::table::Table>, PathBuf>> {

@@ -58,3 +58,28 @@ def test_track_refuses_bad_settings_and_ranges(subject01: tuple[osc.Model, Path]
     )
     with pytest.raises(osc.InputError, match="OpenSim-style model"):
         osc.track(urdf, ik, loads)
+
+
+def test_track_settings_reach_the_controller_and_refuse_bad_values() -> None:
+    """The controller's settings from Python: each bad value names its key; good ones run (on the
+    built-in trial, which needs no shared data)."""
+    trial = osc.demo_trial()
+    args = (trial.model, trial.motion, trial.external_loads)
+    for settings, message in [
+        ({"joint_tracking": "pid"}, r"settings\['joint_tracking'\]: unknown 'pid'"),
+        ({"expected_wrench": "guess"}, r"settings\['expected_wrench'\]: unknown 'guess'"),
+        ({"foot_kp": -1.0}, "foot_kp"),
+        ({"coordinate_gains": {"knee_angle_r": (100.0, -1.0)}}, "coordinate kv"),
+        ({"coordinate_gains": [1.0]}, r"settings\['coordinate_gains'\]: expected"),
+        ({"reference_transition": [0.04]}, r"settings\['reference_transition'\]: expected \(window s, weight\), got 1 numbers"),
+        ({"law_parameters": {"stiffness": 1.0}}, "unknown parameter 'stiffness' of the anderson law"),
+        ({"coordinate_gains": {"knee_flexion_r": 100.0}}, "knee_flexion_r"),
+    ]:
+        with pytest.raises(osc.InputError, match=message):
+            osc.track(*args, settings={**trial.settings, **settings}, time_range=trial.time_range)
+    settings = {**trial.settings, "expected_wrench": "model", "joint_tracking": "pd", "joint_kp": 300.0,
+                "coordinate_gains": {"subtalar_angle_r": 600.0, "subtalar_angle_l": (600.0, 50.0)},
+                "distal_joint_kp": 1e4, "reference_transition": (0.04, 0.01), "law": "anderson",
+                "law_parameters": {"friction": (0.7, 0.5)}}  # fmt: skip
+    result = osc.track(*args, settings=settings, time_range=trial.time_range)
+    assert result.metrics["time_range_s"] == pytest.approx(list(trial.time_range))

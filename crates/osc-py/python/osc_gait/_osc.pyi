@@ -497,10 +497,22 @@ def track(
 
     ``model`` from ``Model.from_osim`` (or ``Model.human_lower_body``); ``motion`` IK
     coordinates; ``external_loads`` one force per foot body (``calcn_r``, ``calcn_l``),
-    expressed in ground; ``grf`` replaces the loads' data file. ``settings`` keys:
-    ``belt_velocity`` [vx, vy, vz] m/s, ``ground_height`` m, ``sample_rate`` Hz, ``lowpass_hz``,
-    ``law`` ("anderson", "gerritsen", "hunt_crossley"), ``sole_depth`` m, ``foot_kp`` s⁻²,
-    ``substeps``. Raises ``InputError`` for inputs that do not fit, ``NumericalError`` when the
+    expressed in ground; ``grf`` replaces the loads' data file. ``settings`` keys (defaults:
+    the Rust ``TrackSettings``'):
+
+    - data and contact: ``belt_velocity`` [vx, vy, vz] m/s, ``ground_height`` m (None: from the
+      COP), ``sample_rate`` Hz, ``lowpass_hz`` (None: no filter), ``sole_depth`` m, ``law``
+      ("anderson", "gerritsen", "hunt_crossley") and ``law_parameters`` (as ``ContactModel``'s),
+      ``settle_time`` s, ``stance_threshold`` N;
+    - controller: ``foot_kp`` s⁻² and ``foot_kv`` s⁻¹ (unset: 2√Kp), ``joint_kp``, ``joint_kv``,
+      ``joint_tracking`` ("pd", "decoupled"), ``coordinate_gains`` {coordinate: kp or (kp, kv)},
+      ``task_damping``, ``distal_joint_kp`` (the MTPs; None: the common gains),
+      ``expected_wrench`` ("measured": the measured GRF fed forward, METHOD §3; "model": the
+      contact model's at the current state);
+    - reference and step: ``reference_load_weight``, ``reference_transition`` (window s, weight),
+      ``substeps``.
+
+    Raises ``InputError`` for inputs that do not fit (naming the key), ``NumericalError`` when the
     simulation diverges (with the time and cause).
     """
 
