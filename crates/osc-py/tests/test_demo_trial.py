@@ -128,3 +128,11 @@ def test_osc_gait_info_on_the_builtin_model(capsys: pytest.CaptureFixture[str]) 
     assert cli.main(["info", "builtin"]) == 0
     out = capsys.readouterr().out
     assert "human_lower_body" in out and "knee_angle_r" in out
+
+
+def test_osc_gait_demo_says_how_far_from_the_truth(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["demo", "--out", str(tmp_path / "demo")]) == 0
+    lines = [ln for ln in capsys.readouterr().out.splitlines() if "against the truth" in ln]
+    assert len(lines) == 1
+    measured = float(lines[0].split("measured ")[1].split("°")[0])
+    assert measured == pytest.approx(2.2, abs=0.5)  # the offsets (2–3° on the biased ones) and the 6 Hz low-pass

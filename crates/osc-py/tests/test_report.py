@@ -58,7 +58,7 @@ def test_truth_table_when_the_folder_has_the_truth(tmp_path: Path) -> None:
     folder = write_fake_result(tmp_path, with_truth=True)
     text = report.write_report(folder).read_text()
     assert "## Against the known truth" in text
-    assert "| hip_flexion_r | 1.000 ° |" in text  # fake_result's truth is the measurement − 1°
+    assert "| hip_flexion_r | 1.00 ° |" in text  # fake_result's truth is the measurement − 1°
     assert text.startswith("# Tracking report: fake_walker\n")
 
 

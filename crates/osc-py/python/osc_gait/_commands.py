@@ -271,6 +271,31 @@ def truth_in_degrees(truth: Table, rotational: set[str]) -> Table:
     return Table(truth.time, truth.labels, data, name="truth", in_degrees=True)
 
 
+SAGITTAL = ("hip_flexion", "knee_angle", "ankle_angle")
+
+
+def say_against_truth(result: Any, truth: Table) -> None:
+    """One line: the mean RMS distance from the truth of the measured and of the tracked hip,
+    knee and ankle angles over the analysed range (the report has every coordinate); nothing for a
+    result without the time series (a stand-in)."""
+    if not all(hasattr(result, a) for a in ("time", "time_range", "coordinate_names", "q", "q_reference")):
+        return
+    t0, t1 = result.time_range
+    rows = (result.time >= t0 - 1e-9) & (result.time <= t1 + 1e-9)
+    names = [f"{c}_{s}" for c in SAGITTAL for s in ("r", "l") if f"{c}_{s}" in result.coordinate_names]
+    if not names or not rows.any():
+        return
+    scale = 1.0 if truth.in_degrees else math.degrees(1.0)
+    rms: dict[str, list[float]] = {"measured": [], "tracked": []}
+    for name in names:
+        j = result.coordinate_names.index(name)
+        true = np.interp(result.time[rows], truth.time, truth.column(name)) * scale
+        for key, q in (("measured", result.q_reference), ("tracked", result.q)):
+            rms[key].append(float(np.sqrt(np.mean((np.degrees(q[rows, j]) - true) ** 2))))
+    say(f"  against the truth (hip, knee, ankle flexion, mean RMS): measured {np.mean(rms['measured']):.2f}°, "
+        f"tracked {np.mean(rms['tracked']):.2f}°")  # fmt: skip
+
+
 def run_demo(args: argparse.Namespace, progress: Progress) -> int:
     import osc_gait
 
@@ -300,4 +325,5 @@ def run_demo(args: argparse.Namespace, progress: Progress) -> int:
             ground_height=(trial.settings or {}).get("ground_height"),
         )
     print_summary(result.metrics, out, report)
+    say_against_truth(result, trial.truth)
     return 0

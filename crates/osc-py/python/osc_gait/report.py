@@ -69,9 +69,9 @@ def _truth_lines(res: ResultFolder) -> list[str]:
     for name in (n for n in sim.labels if n in truth.labels and n in ref.labels):
         true = np.interp(sim.time, truth.time, truth.column(name))
         measured = np.interp(sim.time, ref.time, ref.column(name))
-        unit = "°" if name in res.rotational() else "m"
-        rms = [float(np.sqrt(np.mean((x - true) ** 2))) for x in (measured, sim.column(name))]
-        lines.append(f"| {name} | {fmt(rms[0], 3)} {unit} | {fmt(rms[1], 3)} {unit} |")
+        unit, scale = ("°", 1.0) if name in res.rotational() else ("mm", 1000.0)  # translations in mm
+        rms = [scale * float(np.sqrt(np.mean((x - true) ** 2))) for x in (measured, sim.column(name))]
+        lines.append(f"| {name} | {fmt(rms[0], 2)} {unit} | {fmt(rms[1], 2)} {unit} |")
     return lines + [""]
 
 
