@@ -96,6 +96,8 @@ def test_examples_type_check(tmp_path: Path) -> None:
     crate = Path(__file__).resolve().parents[1]
     files = [
         REPO / "examples" / "python" / "mass_matrix.py",
+        REPO / "examples" / "python" / "track_walking_trial.py",
+        Path(__file__).resolve().parent / "test_demo_trial.py",
         crate / "README_example.py",
         crate / "README_opensim_example.py",
         crate / "README_feet_example.py",
