@@ -6,7 +6,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT, ZeroConeT,
 };
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix6, SMatrix, SVector, Vector6};
 use osc_contact::{
     ContactModel, ContactState, FootEvaluation, GroundReaction, PointContact, PointState, RigidFoot, WrenchPoint,
 };
@@ -121,6 +121,11 @@ struct FootQp {
     stance_force_first: DefaultSolver<f64>,
     swing: DefaultSolver<f64>,
     npts: usize,
+    /// The active set of the last stance box QP (the next one's first guess).
+    active: [Bound; 6],
+    /// Swing: the linearised clearance rows `a_swing δ ≤ b_swing` (column-major, `npts` × 6).
+    a_swing: Vec<f64>,
+    b_swing: Vec<f64>,
 }
 
 fn dense_csc(m: usize, n: usize) -> CscMatrix<f64> {
@@ -171,28 +176,203 @@ const MOMENT_SLACK_FACTOR: f64 = 1e-4;
 /// How far (m, rad) a dense step may poke out of the deviation box and still be taken.
 const BOX_SLACK: f64 = 1e-12;
 
-/// The stance QP's step where no bound of the box is active (`a`, `b`: the row-scaled
-/// linearisation `a δ = b`; `he = H e`): with the equality (`penalty == false`), `a⁻¹ b` when `a`
-/// is well conditioned (pivots of a full-pivoting LU within 10⁴ of each other), else `None` (the
-/// QP then goes to Clarabel, which also handles the singular case with its slack problem); with
-/// a penalty, `(H + aᵀa)⁻¹ (aᵀ b − H e)`.
-fn dense_stance_step(
-    a: &Matrix6<f64>,
-    b: &Vector6<f64>,
-    he: &Vector6<f64>,
-    h: &Vector6<f64>,
-    penalty: bool,
-) -> Option<Vector6<f64>> {
-    if !penalty {
-        let lu = a.full_piv_lu();
-        let u = lu.u();
-        let (lo, hi) =
-            (0..6).fold((f64::INFINITY, 0.0f64), |(lo, hi), i| (lo.min(u[(i, i)].abs()), hi.max(u[(i, i)].abs())));
-        return if lo > 1e-4 * hi { lu.solve(b) } else { None };
+/// What the linear system `a δ = b` (the row-scaled stance equality) says about the exact QP.
+enum Exact {
+    /// Its unique solution, inside the box: the QP's solution.
+    Step(Vector6<f64>),
+    /// Its unique solution lies outside the box: the exact QP is infeasible (the slack problem
+    /// takes over).
+    Infeasible,
+    /// `a` is (nearly) singular or the solution sits on the edge of the box: Clarabel decides.
+    Unknown,
+}
+
+/// The exact stance QP through a full-pivoting LU of `a`: the step `a⁻¹ b` when the pivots are
+/// within 10⁴ of each other and it stays in the box `lo ≤ δ ≤ hi`; infeasible when the pivots
+/// are within 10¹⁰ and it leaves the box by more than its rounding error (≈ ε‖δ‖ / pivot ratio)
+/// and 10⁻⁹.
+fn exact_stance_step(a: &Matrix6<f64>, b: &Vector6<f64>, lo: &Vector6<f64>, hi: &Vector6<f64>) -> Exact {
+    let lu = a.full_piv_lu();
+    let u = lu.u();
+    let (pmin, pmax) =
+        (0..6).fold((f64::INFINITY, 0.0f64), |(l, h), i| (l.min(u[(i, i)].abs()), h.max(u[(i, i)].abs())));
+    let ratio = pmin / pmax;
+    let Some(d) = lu.solve(b).filter(|d| ratio > 1e-10 && d.iter().all(|x| x.is_finite())) else {
+        return Exact::Unknown;
+    };
+    let outside = (0..6).map(|i| (d[i] - hi[i]).max(lo[i] - d[i])).fold(f64::NEG_INFINITY, f64::max);
+    if ratio > 1e-4 && outside <= BOX_SLACK {
+        Exact::Step(d)
+    } else if outside > 1e-9 + 1e-15 * d.amax() / ratio {
+        Exact::Infeasible
+    } else {
+        Exact::Unknown
     }
-    let m = Matrix6::from_diagonal(h) + a.transpose() * a;
-    let rhs = a.transpose() * b - he;
-    m.cholesky().map(|c| c.solve(&rhs))
+}
+
+/// Bound state of one variable of the box QP: free, at its lower or at its upper bound.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Bound {
+    Free,
+    Lower,
+    Upper,
+}
+
+/// Iterations of the active-set method of [`dense_box_step`] before Clarabel is called.
+const ACTIVE_SET_ITERATIONS: usize = 40;
+
+/// The stance QP with the wrench rows as a slack (`σ = a δ − b`, weights `w`), σ eliminated:
+/// `min ½δᵀHδ + heᵀδ + ½ (aδ − b)ᵀ W (aδ − b)` over the box `lo ≤ δ ≤ hi` — the slack problem
+/// of [`FootQp`] (and, with unit weights, the penalty form).
+struct BoxQp<'a> {
+    a: &'a Matrix6<f64>,
+    b: &'a Vector6<f64>,
+    he: &'a Vector6<f64>,
+    h: &'a Vector6<f64>,
+    w: &'a Vector6<f64>,
+    lo: &'a Vector6<f64>,
+    hi: &'a Vector6<f64>,
+}
+
+impl BoxQp<'_> {
+    /// The minimiser with the variables of `set` held at their bounds and the others free (no
+    /// bounds): the least-squares problem `[W^½ a_F; H_F^½] δ_F ≈ [W^½ (b − a_X δ_X); −H_F^-½ he_F]`
+    /// by QR (the 10⁸ weights cost the square root of their condition, not all of it).
+    fn subspace(&self, set: &[Bound; 6]) -> Option<Vector6<f64>> {
+        let mut k = SMatrix::<f64, 12, 6>::zeros();
+        let mut rhs = SVector::<f64, 12>::zeros();
+        for i in 0..6 {
+            rhs[i] = self.w[i].sqrt() * self.b[i];
+        }
+        for j in 0..6 {
+            match set[j] {
+                Bound::Free => {
+                    for i in 0..6 {
+                        k[(i, j)] = self.w[i].sqrt() * self.a[(i, j)];
+                    }
+                    let sh = self.h[j].sqrt();
+                    k[(6 + j, j)] = sh;
+                    rhs[6 + j] = -self.he[j] / sh;
+                }
+                bound => {
+                    let v = if bound == Bound::Lower { self.lo[j] } else { self.hi[j] };
+                    for i in 0..6 {
+                        rhs[i] -= self.w[i].sqrt() * self.a[(i, j)] * v;
+                    }
+                    k[(6 + j, j)] = 1.0;
+                    rhs[6 + j] = v;
+                }
+            }
+        }
+        let qr = k.qr();
+        qr.q_tr_mul(&mut rhs);
+        let r = qr.r();
+        if (0..6).any(|i| !(r[(i, i)].abs() > 0.0)) {
+            return None;
+        }
+        r.solve_upper_triangular(&rhs.fixed_rows::<6>(0).into_owned()).filter(|d| d.iter().all(|x| x.is_finite()))
+    }
+
+    /// The bound variable of `set` whose multiplier has the wrong sign by most (relative to the
+    /// scale of the gradient's terms, beyond 10⁻⁹ of it), if any.
+    fn worst_multiplier(&self, d: &Vector6<f64>, set: &[Bound; 6]) -> Option<usize> {
+        let ws = self.w.component_mul(&(self.a * d - self.b));
+        let grad = self.h.component_mul(d) + self.he + self.a.transpose() * ws;
+        let scale = self.h.component_mul(d).abs() + self.he.abs() + self.a.abs().transpose() * ws.abs();
+        let mut worst = None;
+        let mut most = 1e-9;
+        for j in 0..6 {
+            // At the upper bound the multiplier is −grad, at the lower +grad; both ≥ 0.
+            let wrong = match set[j] {
+                Bound::Upper if self.hi[j] > self.lo[j] => grad[j],
+                Bound::Lower if self.hi[j] > self.lo[j] => -grad[j],
+                _ => continue,
+            } / (scale[j] + 1e-300);
+            if wrong > most {
+                (most, worst) = (wrong, Some(j));
+            }
+        }
+        worst
+    }
+
+    fn clamp(&self, d: &Vector6<f64>) -> Vector6<f64> {
+        d.zip_zip_map(self.lo, self.hi, |x, l, u| x.clamp(l, u))
+    }
+}
+
+/// [`BoxQp`]'s solution. It is strictly convex, so a point that meets its KKT conditions (free
+/// variables inside the box, the multipliers of the bound ones of the right sign) is its unique
+/// solution. First the active set `active` (the last solution's) is tried and verified; failing
+/// that, a primal active-set method from the clamped candidate (move towards the subspace
+/// minimiser until a bound blocks, which then enters; at the minimiser, the bound with the most
+/// wrong-signed multiplier leaves). `None` after [`ACTIVE_SET_ITERATIONS`] or a singular
+/// subproblem: Clarabel solves it. On success `active` holds the solution's active set.
+fn dense_box_step(q: &BoxQp, active: &mut [Bound; 6]) -> Option<Vector6<f64>> {
+    let free_inside =
+        |d: &Vector6<f64>, set: &[Bound; 6]| (0..6).all(|j| set[j] != Bound::Free || (d[j] <= q.hi[j] + BOX_SLACK && d[j] >= q.lo[j] - BOX_SLACK));
+    let d = q.subspace(active)?;
+    if free_inside(&d, active) && q.worst_multiplier(&d, active).is_none() {
+        return Some(q.clamp(&d));
+    }
+    let mut x = q.clamp(&d);
+    let mut set: [Bound; 6] = std::array::from_fn(|j| {
+        if x[j] == q.hi[j] {
+            Bound::Upper
+        } else if x[j] == q.lo[j] {
+            Bound::Lower
+        } else {
+            Bound::Free
+        }
+    });
+    for _ in 0..ACTIVE_SET_ITERATIONS {
+        let d = q.subspace(&set)?;
+        // The first bound met on the way from x to d.
+        let mut alpha = 1.0;
+        let mut block = None;
+        for j in (0..6).filter(|&j| set[j] == Bound::Free) {
+            let (t, bound) = if d[j] > q.hi[j] + BOX_SLACK {
+                ((q.hi[j] - x[j]) / (d[j] - x[j]), Bound::Upper)
+            } else if d[j] < q.lo[j] - BOX_SLACK {
+                ((q.lo[j] - x[j]) / (d[j] - x[j]), Bound::Lower)
+            } else {
+                continue;
+            };
+            if t < alpha {
+                (alpha, block) = (t.max(0.0), Some((j, bound)));
+            }
+        }
+        match block {
+            Some((j, bound)) => {
+                x += (d - x) * alpha;
+                x[j] = if bound == Bound::Upper { q.hi[j] } else { q.lo[j] };
+                set[j] = bound;
+            }
+            None => {
+                x = d;
+                match q.worst_multiplier(&x, &set) {
+                    Some(j) => set[j] = Bound::Free,
+                    None => {
+                        *active = set;
+                        return Some(q.clamp(&x));
+                    }
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The active set of a box QP's solution `d` (bounds within 10⁻⁹ m or rad).
+fn active_set(d: &Vector6<f64>, lo: &Vector6<f64>, hi: &Vector6<f64>) -> [Bound; 6] {
+    std::array::from_fn(|j| {
+        if d[j] >= hi[j] - 1e-9 {
+            Bound::Upper
+        } else if d[j] <= lo[j] + 1e-9 {
+            Bound::Lower
+        } else {
+            Bound::Free
+        }
+    })
 }
 
 /// `None` when Clarabel solved the QP, else the sample's status.
@@ -248,7 +428,16 @@ impl FootQp {
         let cones: [SupportedConeT<f64>; 1] = [NonnegativeConeT(npts)];
         let swing =
             DefaultSolver::new(&p, &[0.0; 6], &a, &vec![1.0; npts], &cones, settings()?).map_err(|e| err(&e))?;
-        Ok(FootQp { exact, stance, stance_force_first, swing, npts })
+        Ok(FootQp {
+            exact,
+            stance,
+            stance_force_first,
+            swing,
+            npts,
+            active: [Bound::Free; 6],
+            a_swing: vec![0.0; npts * 6],
+            b_swing: vec![0.0; npts],
+        })
     }
 }
 
@@ -368,6 +557,7 @@ impl FootTrajectorySolver {
         for f in 0..self.feet.len() {
             let mf = &m.feet[f];
             self.feet[f].reset_state(&self.contact, &mf.poses[0], &mut state)?;
+            self.qps[f].active = [Bound::Free; 6];
             let first_twist = twist_between(&mf.poses[1], &mf.poses[0], m.time[1] - m.time[0]);
             let mut prev = mf.poses[0];
             let mut out = Vec::with_capacity(n);
@@ -435,8 +625,6 @@ impl FootTrajectorySolver {
         let foot = &self.feet[f];
         let eval = &mut self.evals[f];
         let qp = &mut self.qps[f];
-        let mut a_swing = vec![0.0; qp.npts * 6];
-        let mut b_swing = vec![0.0; qp.npts];
         let contact = &self.contact;
         let evaluate = |x: &Se3, eval: &mut FootEvaluation| -> Result<Vector6<f64>> {
             foot.evaluate(contact, x, &before.twist(x, dt), state, WrenchPoint::World(about), eval)?;
@@ -536,46 +724,65 @@ impl FootTrajectorySolver {
                     b[i] = r[i] / norm;
                 }
                 let rhs = Vector6::from_column_slice(&b[..6]);
-                // Where no bound of the box is active the QP is a linear system: solve it densely
-                // (6 × 6) and call Clarabel only when the step leaves the box.
-                let dense = dense_stance_step(&a, &rhs, &he, &h, penalty.is_some()).filter(|d| {
-                    d.iter().all(|x| x.is_finite())
-                        && (0..6).all(|i| d[i] <= b[6 + i] + BOX_SLACK && -d[i] <= b[12 + i] + BOX_SLACK)
-                });
-                if let Some(d) = dense {
+                let hi = Vector6::from_column_slice(&b[6..12]);
+                let lo = -Vector6::from_column_slice(&b[12..18]);
+                let upd = |e: clarabel::solver::DataUpdateError| OptError::QpSetup { foot: f, reason: e.to_string() };
+                // The exact QP (`a δ = b` in the box): where `a` is regular its solution is
+                // `a⁻¹ b` or nothing; Clarabel decides only where `a` is (nearly) singular.
+                let exact = match penalty {
+                    Some(_) => None,
+                    None => match exact_stance_step(&a, &rhs, &lo, &hi) {
+                        Exact::Step(d) => Some(d),
+                        Exact::Infeasible => None,
+                        Exact::Unknown => {
+                            qp_calls += 1;
+                            let exact = &mut qp.exact;
+                            exact.update_q(&he.as_slice().to_vec()).map_err(upd)?;
+                            exact.update_A(&stance_values(&a, false)).map_err(upd)?;
+                            exact.update_b(&b.to_vec()).map_err(upd)?;
+                            exact.solve();
+                            matches!(exact.solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved)
+                                .then(|| Vector6::from_column_slice(&exact.solution.x[..6]))
+                        }
+                    },
+                };
+                // Else the slack problem (the penalty form): dense from the last active set,
+                // Clarabel where that does not verify.
+                let slack = || {
+                    let ws = if penalty.is_some() {
+                        1.0
+                    } else {
+                        SLACK_WEIGHT
+                    };
+                    let mf = if force_first { MOMENT_SLACK_FACTOR } else { 1.0 };
+                    Vector6::new(ws, ws, ws, ws * mf, ws * mf, ws * mf)
+                };
+                if let Some(d) = exact {
+                    d
+                } else if let Some(d) = dense_box_step(
+                    &BoxQp { a: &a, b: &rhs, he: &he, h: &h, w: &slack(), lo: &lo, hi: &hi },
+                    &mut qp.active,
+                ) {
                     d
                 } else {
                     qp_calls += 1;
-                    let upd =
-                        |e: clarabel::solver::DataUpdateError| OptError::QpSetup { foot: f, reason: e.to_string() };
-                    let exact = &mut qp.exact;
-                    exact.update_q(&he.as_slice().to_vec()).map_err(upd)?;
-                    exact.update_A(&stance_values(&a, false)).map_err(upd)?;
-                    exact.update_b(&b.to_vec()).map_err(upd)?;
-                    let use_exact = penalty.is_none();
-                    if use_exact {
-                        exact.solve();
-                    }
-                    let solver = if use_exact
-                        && matches!(exact.solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved)
-                    {
-                        exact
-                    } else {
-                        let mut q = [0.0; 12];
-                        q[..6].copy_from_slice(he.as_slice());
-                        let solver = if force_first { &mut qp.stance_force_first } else { &mut qp.stance };
-                        solver.update_q(&q.to_vec()).map_err(upd)?;
-                        solver.update_A(&stance_values(&a, true)).map_err(upd)?;
-                        solver.update_b(&b.to_vec()).map_err(upd)?;
-                        solver.solve();
-                        solver
-                    };
+                    let mut q = [0.0; 12];
+                    q[..6].copy_from_slice(he.as_slice());
+                    let solver = if force_first { &mut qp.stance_force_first } else { &mut qp.stance };
+                    solver.update_q(&q.to_vec()).map_err(upd)?;
+                    solver.update_A(&stance_values(&a, true)).map_err(upd)?;
+                    solver.update_b(&b.to_vec()).map_err(upd)?;
+                    solver.solve();
                     match qp_status(solver.solution.status) {
                         Some(st) => {
                             status = st;
                             break;
                         }
-                        None => Vector6::from_column_slice(&solver.solution.x[..6]),
+                        None => {
+                            let d = Vector6::from_column_slice(&solver.solution.x[..6]);
+                            qp.active = active_set(&d, &lo, &hi);
+                            d
+                        }
                     }
                 }
             } else {
@@ -585,16 +792,16 @@ impl FootTrajectorySolver {
                     let c = x.trans + sv;
                     let dh_ang = -(n.transpose() * skew(&sv));
                     for j in 0..3 {
-                        a_swing[j * qp.npts + i] = -n[j];
-                        a_swing[(j + 3) * qp.npts + i] = -dh_ang[j];
+                        qp.a_swing[j * qp.npts + i] = -n[j];
+                        qp.a_swing[(j + 3) * qp.npts + i] = -dh_ang[j];
                     }
-                    b_swing[i] = ground.height(&c) - s.swing_clearance;
+                    qp.b_swing[i] = ground.height(&c) - s.swing_clearance;
                 }
                 // The unconstrained minimiser −e, if it keeps every point clear.
                 let free = -e;
                 let clear = (0..qp.npts).all(|i| {
-                    let ad: f64 = (0..6).map(|j| a_swing[j * qp.npts + i] * free[j]).sum();
-                    b_swing[i] - ad >= -1e-12
+                    let ad: f64 = (0..6).map(|j| qp.a_swing[j * qp.npts + i] * free[j]).sum();
+                    qp.b_swing[i] - ad >= -1e-12
                 });
                 if clear {
                     free
@@ -603,8 +810,8 @@ impl FootTrajectorySolver {
                     let solver = &mut qp.swing;
                     solver
                         .update_q(&he.as_slice().to_vec())
-                        .and_then(|_| solver.update_A(&a_swing))
-                        .and_then(|_| solver.update_b(&b_swing))
+                        .and_then(|_| solver.update_A(&qp.a_swing))
+                        .and_then(|_| solver.update_b(&qp.b_swing))
                         .map_err(|e| OptError::QpSetup { foot: f, reason: e.to_string() })?;
                     solver.solve();
                     match qp_status(solver.solution.status) {
