@@ -11,9 +11,9 @@
 //!   current iterate, `X ← (exp([δθ]×) R, p + δp)`. The foot twist is the finite difference to
 //!   the previous sample's solution (`[Δp; log(R R_prevᵀ)]/Δt`, [`twist_between`]; at the first
 //!   sample the measured forward difference, held fixed), so the wrench depends on δ through the
-//!   pose and the twist: `∂W/∂δ ≈ d_pose + d_twist/Δt` ([`osc_contact::RigidFoot`]'s analytic
-//!   derivatives; the Jacobian of `log` is taken as identity, which changes the SQP's convergence
-//!   rate, not its fixed point).
+//!   pose and the twist: `∂W/∂δ = d_pose + d_twist · diag(1, J_l(φ)⁻¹)/Δt`
+//!   ([`osc_contact::RigidFoot`]'s analytic derivatives; `J_l` the left Jacobian of SO(3) at
+//!   `φ = log(R R_prevᵀ)`, [`left_jacobian`]).
 //! - Stance (measured normal force above `stance_threshold`): the QP `min ½(e+δ)ᵀH(e+δ)`
 //!   (`e` the deviation from `X_exp`) s.t. `W + (∂W/∂δ) δ = W_meas`, the wrench taken about the
 //!   measured COP so that its six rows are force, COP and free moment, and a deviation box
@@ -26,11 +26,18 @@
 //!   matched exactly and the COP and free moment in the least-squares sense, instead of the
 //!   force giving way to an unreachable COP. Optionally ([`Settings::wrench_penalty`]) the
 //!   wrench is a penalty instead of an equality.
-//! - Dense step: where no bound of the boxes is active the QP is the linear system `J δ = r`
-//!   (6 × 6): it is solved by a full-pivoting LU when the row-scaled `J` is well conditioned
-//!   (pivots within 10⁴), and Clarabel is called only when that step leaves a box or `J` is
-//!   near-singular ([`FootSample::qp_solves`] counts the calls). In swing the unconstrained
-//!   minimiser `−e` is taken when it keeps every point clear.
+//! - Dense steps, Clarabel where they cannot decide ([`FootSample::qp_solves`] counts its
+//!   calls). The exact QP: where the row-scaled `J` is regular (full-pivoting LU, pivots within
+//!   10⁴) its only candidate is `J⁻¹ r`, the step when inside the box; outside it (beyond its
+//!   rounding error, pivots within 10¹⁰) the exact QP is infeasible and the slack problem takes
+//!   over; Clarabel decides only for a (nearly) singular `J`. The slack (or penalty) problem is a
+//!   strictly convex box QP once σ is eliminated: it is solved densely by an active-set method
+//!   (the last solution's active set first; subproblems by QR of `[W^½ J_F; H_F^½]`) whose
+//!   result is accepted only where it meets the KKT conditions, so it is the QP's unique
+//!   solution; Clarabel solves it where that fails (a singular subproblem, 40 active-set
+//!   iterations). In swing, where the measured foot keeps every point clear it is the solution
+//!   (closed form); otherwise the unconstrained minimiser `−e` is taken when it keeps every
+//!   point clear, and Clarabel is called when not.
 //! - Deviation rate ([`Settings::max_deviation_rate`], default 0.2 m/s, 2 rad/s): after the first
 //!   sample, a box around the warm start bounds how fast the solution may move relative to the
 //!   measured foot (not along the normal). **A departure from METHOD §5**, which has no coupling
@@ -39,17 +46,24 @@
 //!   and 20–30° away in one sample, where the shear set points then pin it for the rest of the
 //!   stance. Where the wrench can be matched the box is inactive and the solution is METHOD's.
 //! - Globalisation: steps longer than `trust_radius` (in `[δp; 0.1 m·δθ]`) are scaled down, then
-//!   backtracking on the row-scaled residual norm. A foot far from the measured load (the first
+//!   backtracking on the row-scaled residual norm (only the full step is tried where the
+//!   linearisation says the step does not descend). After a step the line search had to cut,
+//!   the slack problem's box is narrowed to that step's size (per component, relative to
+//!   `trust_radius` and `trust_radius/0.1 m`), and widened again (×2) after full steps: the QP
+//!   then gives the direction of the region where the linearisation holds, instead of a cut-down
+//!   step towards an unreachable point (at heel strike this matches the force to < 0.1 N where
+//!   the cut-down steps stalled up to 10 N away). A foot far from the measured load (the first
 //!   stance sample after swing) is first moved along the normal until the normal force matches
 //!   (bisection). In stance the warm start moves the material point under the measured COP with
 //!   the belt, so that the friction of a foot arriving from swing does not start saturated (where
 //!   the wrench has no derivative along the slip and the SQP stalls).
 //! - Swing: the same objective s.t. every point's linearised height ≥ `swing_clearance` (by
 //!   default where the law gives 0.05 N per point at rest); converged when the step vanishes.
-//! - Clarabel: per foot three problems set up once in [`FootTrajectorySolver::new`] (stance
-//!   exact: 6 variables, 18 rows = 6 equality + 12 box; stance with slack: 12 variables, same
-//!   rows; swing: 6 variables, n_points inequality rows; all dense blocks kept as structural
-//!   entries), and updated with `update_q`/`update_A`/`update_b` every iteration (presolve and
+//! - Clarabel: per foot four problems set up once in [`FootTrajectorySolver::new`] (stance
+//!   exact: 6 variables, 18 rows = 6 equality + 12 box; stance with slack, all rows alike and
+//!   force first: 12 variables, same rows; swing: 6 variables, n_points inequality rows; all
+//!   dense blocks kept as structural entries), and updated with `update_q`/`update_A`/`update_b`
+//!   before each call (presolve and
 //!   equilibration off, as Clarabel's data-updating API requires; rows are scaled here instead).
 //! - Warm start: the previous sample's solution moved by the measured motion between the two
 //!   samples. The contact state (Anderson set points) is reset at the first sample's measured
@@ -67,8 +81,8 @@
 //! ## Known limitations (subject01)
 //! Use [`opensim_contact_levelled`]: subject01's IK holds subtalar_l at 15°, which rolls the
 //! default layout's left sole ≈12° against the belt. With it and the defaults, the stance force
-//! residual is 0.014 % / 0.24 % of body weight RMS (right / left) and the free moment 0.66 /
-//! 0.90 N·m RMS, but the COP error is 21 / 13 mm RMS and loaded points slide up to 13 / 7 mm
+//! residual is 0.004 % of body weight RMS (0.03 N, both feet) and the free moment 0.66 /
+//! 0.94 N·m RMS (right / left), but the COP error is 21 / 13 mm RMS and loaded points slide up to 13 / 7 mm
 //! (figures in BENCHMARKS.md). That is geometry, not the solver: a loaded point that does not
 //! slide keeps its place on the belt, so a rigid foot's COP stays within the belt interval of its
 //! loaded points. Over the right stance the measured COP travels 368 mm along the belt (71 mm

@@ -1,5 +1,6 @@
 //! The per-sample SQP (METHOD §5): one small QP per foot and iteration, solved by Clarabel.
 
+use crate::differentiate::left_jacobian;
 use crate::error::{OptError, Result};
 use crate::settings::Settings;
 use clarabel::algebra::CscMatrix;
@@ -62,8 +63,8 @@ pub struct FootSample {
     pub stance: bool,
     pub status: SampleStatus,
     pub iterations: usize,
-    /// How many of the iterations called Clarabel (the others took the dense step: no bound
-    /// active).
+    /// How many of the iterations called Clarabel (the others took a dense step: `J⁻¹ r`, or the
+    /// box QP's active-set solution verified by its KKT conditions, or swing's closed forms).
     pub qp_solves: usize,
     /// `|p_opt − p_exp|` \[m\].
     pub position_deviation: f64,
@@ -109,7 +110,8 @@ impl Before {
     }
 }
 
-/// The two Clarabel problems of one foot, built once and updated each iteration.
+/// The Clarabel problems of one foot, built once and updated before each call, and the dense
+/// solver's per-foot state.
 struct FootQp {
     /// `J δ = r`.
     exact: DefaultSolver<f64>,
@@ -267,7 +269,7 @@ impl BoxQp<'_> {
         let qr = k.qr();
         qr.q_tr_mul(&mut rhs);
         let r = qr.r();
-        if (0..6).any(|i| !(r[(i, i)].abs() > 0.0)) {
+        if (0..6).any(|i| r[(i, i)] == 0.0 || r[(i, i)].is_nan()) {
             return None;
         }
         r.solve_upper_triangular(&rhs.fixed_rows::<6>(0).into_owned()).filter(|d| d.iter().all(|x| x.is_finite()))
@@ -618,7 +620,10 @@ impl FootTrajectorySolver {
         let target = wrench.at_point(&about).to_vector();
         let (wp, wr) = (s.position_weight, s.rotation_weight);
         let h = Vector6::new(wp, wp, wp, wr, wr, wr);
-        let mut x = *guess;
+        // Swing with the measured foot clear of the ground: it is the solution (closed form).
+        let clear = !stance
+            && self.feet[f].points().iter().all(|b| ground.height(&(measured.trans + measured.rot * b)) >= s.swing_clearance);
+        let mut x = if clear { *measured } else { *guess };
         let mut status = SampleStatus::IterationLimit;
         let mut iterations = 0;
         let mut qp_calls = 0;
@@ -673,8 +678,14 @@ impl FootTrajectorySolver {
                 r = evaluate(&x, eval)?;
             }
         }
+        // Stance: a trust box on the step (per component, [δp; δθ] within `trust` times
+        // `trust_radius`, `trust_radius / ROT_LENGTH`), shrunk to a step that the line search had
+        // to cut and grown again after full steps, so that the QP's direction is that of the
+        // region the linearisation holds in.
+        let tr0 = Vector6::new(1.0, 1.0, 1.0, 1.0 / ROT_LENGTH, 1.0 / ROT_LENGTH, 1.0 / ROT_LENGTH) * s.trust_radius;
+        let mut trust = 1.0f64;
         for it in 0..=s.max_iterations {
-            if stance && converged(&r) {
+            if clear || (stance && converged(&r)) {
                 status = SampleStatus::Converged;
                 break;
             }
@@ -684,13 +695,23 @@ impl FootTrajectorySolver {
             iterations = it + 1;
             let e = pose_difference(&x, measured);
             let he = h.component_mul(&e);
+            let mut jac = Matrix6::zeros();
             let mut d = if stance {
                 // J δ − σ = r, rows normalised (Clarabel's equilibration is off so that updates
                 // keep the set-up's scaling meaningful).
                 let j: Matrix6<f64> = match before {
-                    Before::Pose(_) => eval.d_pose + eval.d_twist / dt,
+                    Before::Pose(prev) => {
+                        // V = [Δp; log(R R_prevᵀ)]/Δt: ∂V/∂δθ = J_l(φ)⁻¹/Δt, φ = log(R R_prevᵀ).
+                        let phi = pose_difference(&x, prev).fixed_rows::<3>(3).into_owned();
+                        let mut dv = Matrix6::identity();
+                        if let Some(inv) = left_jacobian(&phi).try_inverse() {
+                            dv.fixed_view_mut::<3, 3>(3, 3).copy_from(&inv);
+                        }
+                        eval.d_pose + eval.d_twist * dv / dt
+                    }
                     Before::Twist(_) => eval.d_pose,
                 };
+                jac = j;
                 let mut a = Matrix6::zeros();
                 let mut b = [0.0; 18];
                 let bound = [s.max_position_deviation, s.max_rotation_deviation];
@@ -727,6 +748,14 @@ impl FootTrajectorySolver {
                 let hi = Vector6::from_column_slice(&b[6..12]);
                 let lo = -Vector6::from_column_slice(&b[12..18]);
                 let upd = |e: clarabel::solver::DataUpdateError| OptError::QpSetup { foot: f, reason: e.to_string() };
+                // The slack problem's box holds the trust box too.
+                let mut bt = b;
+                for i in (0..6).filter(|_| trust < 1.0) {
+                    bt[6 + i] = b[6 + i].min(tr0[i] * trust);
+                    bt[12 + i] = b[12 + i].min(tr0[i] * trust);
+                }
+                let hit = Vector6::from_column_slice(&bt[6..12]);
+                let lot = -Vector6::from_column_slice(&bt[12..18]);
                 // The exact QP (`a δ = b` in the box): where `a` is regular its solution is
                 // `a⁻¹ b` or nothing; Clarabel decides only where `a` is (nearly) singular.
                 let exact = match penalty {
@@ -760,7 +789,7 @@ impl FootTrajectorySolver {
                 if let Some(d) = exact {
                     d
                 } else if let Some(d) = dense_box_step(
-                    &BoxQp { a: &a, b: &rhs, he: &he, h: &h, w: &slack(), lo: &lo, hi: &hi },
+                    &BoxQp { a: &a, b: &rhs, he: &he, h: &h, w: &slack(), lo: &lot, hi: &hit },
                     &mut qp.active,
                 ) {
                     d
@@ -771,7 +800,7 @@ impl FootTrajectorySolver {
                     let solver = if force_first { &mut qp.stance_force_first } else { &mut qp.stance };
                     solver.update_q(&q.to_vec()).map_err(upd)?;
                     solver.update_A(&stance_values(&a, true)).map_err(upd)?;
-                    solver.update_b(&b.to_vec()).map_err(upd)?;
+                    solver.update_b(&bt.to_vec()).map_err(upd)?;
                     solver.solve();
                     match qp_status(solver.solution.status) {
                         Some(st) => {
@@ -780,7 +809,7 @@ impl FootTrajectorySolver {
                         }
                         None => {
                             let d = Vector6::from_column_slice(&solver.solution.x[..6]);
-                            qp.active = active_set(&d, &lo, &hi);
+                            qp.active = active_set(&d, &lot, &hit);
                             d
                         }
                     }
@@ -834,13 +863,31 @@ impl FootTrajectorySolver {
                 let m0 = merit(&r, &row_scale, &x);
                 let mut alpha = 1.0;
                 let mut accepted = false;
-                for _ in 0..30 {
+                // Where the linearisation says the step does not descend (the slope of the merit
+                // along it, `−(D r)ᵀ(D J d)/m`, above the −10⁻⁴ m the test below asks for), only
+                // the full step is tried: halving it would only follow the linearisation
+                // further.
+                let tries = match penalty {
+                    None => {
+                        let wgt = Vector6::new(1.0, 1.0, 1.0, msq, msq, msq).component_mul(&row_scale);
+                        let slope = -wgt.component_mul(&r).dot(&wgt.component_mul(&(jac * d))) / m0.max(1e-300);
+                        if slope >= -1e-4 * m0 {
+                            1
+                        } else {
+                            30
+                        }
+                    }
+                    Some(_) => 30,
+                };
+                for _ in 0..tries {
                     let xt = pose_step(&x, &(d * alpha));
                     let rt = evaluate(&xt, eval)?;
                     if merit(&rt, &row_scale, &xt) < (1.0 - 1e-4 * alpha) * m0 {
                         x = xt;
                         r = rt;
                         accepted = true;
+                        let used = (0..6).map(|i| (d[i] * alpha).abs() / tr0[i]).fold(0.0, f64::max);
+                        trust = if alpha < 1.0 { used } else { (2.0 * trust).min(1.0) };
                         break;
                     }
                     alpha *= 0.5;
