@@ -452,6 +452,8 @@ pub struct FootTrajectorySolver {
     feet: Vec<RigidFoot>,
     qps: Vec<FootQp>,
     evals: Vec<FootEvaluation>,
+    /// Per foot, the line search's trial evaluation (swapped with `evals` when accepted).
+    trials: Vec<FootEvaluation>,
 }
 
 /// `[p − p_ref; log(R R_refᵀ)]`: the world-aligned difference of two poses.
@@ -504,7 +506,8 @@ impl FootTrajectorySolver {
             qps.push(FootQp::new(k, f.points().len(), &h, slack)?);
             evals.push(FootEvaluation::new(f));
         }
-        Ok(FootTrajectorySolver { settings, contact, feet, qps, evals })
+        let trials = evals.clone();
+        Ok(FootTrajectorySolver { settings, contact, feet, qps, evals, trials })
     }
 
     pub fn settings(&self) -> &Settings {
@@ -629,6 +632,7 @@ impl FootTrajectorySolver {
         let mut qp_calls = 0;
         let foot = &self.feet[f];
         let eval = &mut self.evals[f];
+        let trial = &mut self.trials[f];
         let qp = &mut self.qps[f];
         let contact = &self.contact;
         let evaluate = |x: &Se3, eval: &mut FootEvaluation| -> Result<Vector6<f64>> {
@@ -881,8 +885,9 @@ impl FootTrajectorySolver {
                 };
                 for _ in 0..tries {
                     let xt = pose_step(&x, &(d * alpha));
-                    let rt = evaluate(&xt, eval)?;
+                    let rt = evaluate(&xt, trial)?;
                     if merit(&rt, &row_scale, &xt) < (1.0 - 1e-4 * alpha) * m0 {
+                        std::mem::swap(eval, trial);
                         x = xt;
                         r = rt;
                         accepted = true;
@@ -894,8 +899,8 @@ impl FootTrajectorySolver {
                 }
                 if !accepted {
                     // No decrease along the step: a local minimum of the residual (or a kink of
-                    // the law, e.g. the friction cap): the wrench cannot be matched here.
-                    r = evaluate(&x, eval)?;
+                    // the law, e.g. the friction cap): the wrench cannot be matched here. (`eval`
+                    // and `r` are still those at x.)
                     status = if converged(&r) { SampleStatus::Converged } else { SampleStatus::Stalled };
                     break;
                 }
