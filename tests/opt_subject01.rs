@@ -10,7 +10,10 @@
 //! `subject01_meets_the_issue_thresholds` (COP and sliding are out of reach of the 8-point sole,
 //! see the crate docs). For exploring, `OSC_LAW=gerritsen|hunt`, `OSC_DEPTH=<m>`,
 //! `OSC_PENALTY=<N>,<N·m>`, `OSC_RATE=<m/s>,<rad/s>|none` and `OSC_LEVEL=0` (default layout)
-//! change the settings, `OSC_TRACE=1` prints every sixth stance sample.
+//! change the settings, `OSC_TRACE=1` prints every sixth stance sample, `OSC_DUMP=<path>` writes
+//! every sample of the stride to `<path>.right` and `<path>.left` (time, stance, status,
+//! iterations, Clarabel calls, |force residual| N, free moment error N·m, COP error mm, position
+//! deviation mm), for comparing two versions sample by sample.
 
 #[path = "contact_support/mod.rs"]
 mod support;
@@ -149,6 +152,14 @@ fn run() -> Option<(Solution, Vec<Figures>)> {
                 );
             }
         }
+        if let Ok(path) = std::env::var("OSC_DUMP") {
+            use std::io::Write;
+            let mut fh = std::fs::File::create(format!("{path}.{name}")).unwrap();
+            for (k, s) in samples.iter().enumerate() {
+                writeln!(fh, "{:.4} {} {:?} {} {} {:.6} {:.6} {:.6} {:.6}", STRIDE.0 + k as f64 / 600.0, s.stance, s.status, s.iterations, s.qp_solves,
+                    s.force_residual.norm(), (s.grf.normal_moment - s.measured_grf.normal_moment).abs(), (s.grf.cop - s.measured_grf.cop).norm()*1e3, s.position_deviation*1e3).unwrap();
+            }
+        }
         let mut counts = std::collections::BTreeMap::new();
         for s in &samples {
             *counts.entry(format!("{:?}{}", s.status, if s.stance { " (stance)" } else { " (swing)" })).or_insert(0) +=
@@ -268,8 +279,8 @@ fn subject01_optimal_feet_figures() {
 }
 
 #[test]
-#[ignore = "not met (default settings, levelled soles, 0.618–1.852 s): force RMS 0.10 N / 1.69 N and free moment \
-            RMS 0.66 / 0.90 N·m are met; COP RMS 20.6 / 13.2 mm and max slide 12.9 / 7.2 mm are not: the right \
+#[ignore = "not met (default settings, levelled soles, 0.618–1.852 s): force RMS 0.03 N / 0.03 N and free moment \
+            RMS 0.66 / 0.94 N·m are met; COP RMS 20.6 / 13.2 mm and max slide 13.0 / 7.3 mm are not: the right \
             stance's COP travels 368 mm along the belt, the 8-point sole spans 206 mm (no-slip COP bound 17.1 mm)"]
 fn subject01_meets_the_issue_thresholds() {
     let Some((_, figures)) = run() else { return };
