@@ -939,3 +939,77 @@ impl FootTrajectorySolver {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A deterministic generator (xorshift64), values in [−1, 1).
+    struct Rng(u64);
+
+    impl Rng {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+        }
+    }
+
+    /// The dense box QP against the Clarabel slack problem it stands in for, on random
+    /// stance-like problems (row-normalised `a`, residuals the box cannot absorb, both weightings,
+    /// the active set carried from one problem to the next as in the SQP): the dense solution
+    /// stays in the box, is near Clarabel's, and its objective is not above that of Clarabel's
+    /// answer clamped into the box.
+    #[test]
+    fn dense_box_qp_matches_clarabel() {
+        let h = [1.0, 1.0, 1.0, 0.01, 0.01, 0.01];
+        let hv = Vector6::from_column_slice(&h);
+        let mut qp = FootQp::new(0, 8, &h, SLACK_WEIGHT).unwrap();
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        let mut active = [Bound::Free; 6];
+        let (mut bound, mut free) = (0, 0);
+        for case in 0..400 {
+            let force_first = case % 2 == 0;
+            let mut a = Matrix6::from_fn(|_, _| rng.next());
+            for i in 0..6 {
+                let norm = a.row(i).norm();
+                a.set_row(i, &(a.row(i) / norm));
+            }
+            let rhs = Vector6::from_fn(|_, _| 0.01 * rng.next());
+            let he = Vector6::from_fn(|i, _| h[i] * 0.02 * rng.next());
+            let hi = Vector6::from_fn(|_, _| 0.004 * (rng.next() + 1.0));
+            let lo = Vector6::from_fn(|_, _| -0.004 * (rng.next() + 1.0));
+            let mf = if force_first { MOMENT_SLACK_FACTOR } else { 1.0 };
+            let w = Vector6::new(1.0, 1.0, 1.0, mf, mf, mf) * SLACK_WEIGHT;
+            let q = BoxQp { a: &a, b: &rhs, he: &he, h: &hv, w: &w, lo: &lo, hi: &hi };
+            let d = dense_box_step(&q, &mut active).expect("the dense active-set method solves it");
+            let mut b = [0.0; 18];
+            b[..6].copy_from_slice(rhs.as_slice());
+            b[6..12].copy_from_slice(hi.as_slice());
+            b[12..].copy_from_slice((-lo).as_slice());
+            let mut qv = [0.0; 12];
+            qv[..6].copy_from_slice(he.as_slice());
+            let solver = if force_first { &mut qp.stance_force_first } else { &mut qp.stance };
+            solver.update_q(&qv.to_vec()).unwrap();
+            solver.update_A(&stance_values(&a, true)).unwrap();
+            solver.update_b(&b.to_vec()).unwrap();
+            solver.solve();
+            assert!(qp_status(solver.solution.status).is_none(), "case {case}: {:?}", solver.solution.status);
+            let dc = Vector6::from_column_slice(&solver.solution.x[..6]);
+            let objective = |d: &Vector6<f64>| {
+                let s = a * d - rhs;
+                0.5 * d.dot(&hv.component_mul(d)) + he.dot(d) + 0.5 * s.dot(&w.component_mul(&s))
+            };
+            assert!((0..6).all(|i| lo[i] <= d[i] && d[i] <= hi[i]), "case {case}: {d:?} outside the box");
+            // Clarabel's answer may leave the box by its tolerance: clamped into it, it is a
+            // feasible point, which the QP's solution cannot be worse than.
+            let (fd, fc) = (objective(&d), objective(&dc.zip_zip_map(&lo, &hi, |x, l, u| x.clamp(l, u))));
+            assert!(fd <= fc + 1e-10 * fc.abs(), "case {case}: dense {fd}, Clarabel clamped into the box {fc}");
+            assert!((d - dc).amax() < 1e-4, "case {case}: dense {d:?}, Clarabel {dc:?}");
+            let n = active.iter().filter(|b| **b != Bound::Free).count();
+            (bound, free) = (bound + n, free + 6 - n);
+        }
+        assert!(bound > 400 && free > 400, "bound {bound}, free {free}: both kinds of solutions");
+    }
+}
