@@ -326,8 +326,13 @@ fn dense_box_step(q: &BoxQp, active: &mut [Bound; 6]) -> Option<Vector6<f64>> {
             Bound::Free
         }
     });
+    // (Where clamping keeps the tried active set, its subspace minimiser is d.)
+    let mut known = (set == *active).then_some(d);
     for _ in 0..ACTIVE_SET_ITERATIONS {
-        let d = q.subspace(&set)?;
+        let d = match known.take() {
+            Some(d) => d,
+            None => q.subspace(&set)?,
+        };
         // The first bound met on the way from x to d.
         let mut alpha = 1.0;
         let mut block = None;
