@@ -260,3 +260,31 @@ fn smooth_differentiation_matches_analytic_rates_on_so3() {
     assert!((m.velocity.ang - omega(0.5)).norm() < 1e-2, "{:?} vs {:?}", m.velocity.ang, omega(0.5));
     let _ = Motion::zero();
 }
+
+/// The dense QP path (the default) and Clarabel for every QP solve the same QPs: on the known
+/// case both recover the trajectory, Clarabel is called only in the second, and their solutions
+/// agree to Clarabel's accuracy.
+#[test]
+fn the_dense_qp_path_and_clarabel_give_the_same_solution() {
+    let case = known_case(GerritsenLaw::default().into(), 120, |_| 0.0, 0.0);
+    let settings = |qp| {
+        Settings::builder()
+            .law(GerritsenLaw::default())
+            .belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
+            .qp_solver(qp)
+            .build()
+            .unwrap()
+    };
+    check_recovery(&case, settings(QpSolver::Clarabel), "Gerritsen, Clarabel for every QP");
+    let solve = |qp| FootTrajectorySolver::new(settings(qp), &case.contact, case.feet.clone()).unwrap().solve(&case.measured).unwrap();
+    let (dense, clarabel) = (solve(QpSolver::Dense), solve(QpSolver::Clarabel));
+    let calls = |s: &Solution| s.feet[0].iter().map(|x| x.qp_solves).sum::<usize>();
+    assert!(calls(&clarabel) > 0, "Clarabel was not called");
+    let worst = dense.feet[0]
+        .iter()
+        .zip(&clarabel.feet[0])
+        .map(|(a, b)| pose_difference(&a.pose, &b.pose).norm())
+        .fold(0.0f64, f64::max);
+    println!("dense: {} Clarabel calls, Clarabel path: {}; largest pose difference {worst:.2e}", calls(&dense), calls(&clarabel));
+    assert!(worst < 1e-7, "the two QP paths differ by {worst:.2e}");
+}

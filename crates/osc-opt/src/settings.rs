@@ -61,6 +61,24 @@ pub struct Settings {
     /// Low-pass cutoff of the smooth differentiation of the solution \[Hz\]; `None`: interpolate.
     /// Default 20 Hz.
     pub differentiation_cutoff: Option<f64>,
+    /// How each SQP iteration's QP is solved. Default [`QpSolver::Dense`].
+    pub qp_solver: QpSolver,
+}
+
+/// How the solver solves each SQP iteration's QP (the same QP either way).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum QpSolver {
+    /// Decided densely where that is exact, Clarabel elsewhere: a regular stance Jacobian's
+    /// exact QP is `J⁻¹ r` or infeasible; the slack QP is a strictly convex box QP, solved by an
+    /// active-set method whose answer is kept only if it satisfies the QP's KKT conditions;
+    /// a swing step that keeps every point clear is the unconstrained one. Clarabel solves
+    /// what none of these settles (nearly singular `J`, unverified active sets, binding swing
+    /// clearances). Subject01's stride: ~17 ms, no Clarabel call (METHOD §5 says "a QP
+    /// solver"; the issue named Clarabel: a departure in speed, not in the solution).
+    #[default]
+    Dense,
+    /// Every QP by Clarabel (the issue's method; ~300 ms for subject01's stride). For checks.
+    Clarabel,
 }
 
 impl Default for Settings {
@@ -134,6 +152,7 @@ impl SettingsBuilder {
                 max_position_deviation: 0.05,
                 max_rotation_deviation: 0.35,
                 max_deviation_rate: Some((0.2, 2.0)),
+                qp_solver: QpSolver::Dense,
             },
             clearance: None,
         }
@@ -199,6 +218,10 @@ impl SettingsBuilder {
     }
     pub fn differentiation_cutoff(mut self, hz: Option<f64>) -> Self {
         self.s.differentiation_cutoff = hz;
+        self
+    }
+    pub fn qp_solver(mut self, solver: QpSolver) -> Self {
+        self.s.qp_solver = solver;
         self
     }
 

@@ -2,7 +2,7 @@
 
 use crate::differentiate::left_jacobian;
 use crate::error::{OptError, Result};
-use crate::settings::Settings;
+use crate::settings::{QpSolver, Settings};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT, ZeroConeT,
@@ -767,9 +767,10 @@ impl FootTrajectorySolver {
                 let lot = -Vector6::from_column_slice(&bt[12..18]);
                 // The exact QP (`a δ = b` in the box): where `a` is regular its solution is
                 // `a⁻¹ b` or nothing; Clarabel decides only where `a` is (nearly) singular.
+                let dense = s.qp_solver == QpSolver::Dense;
                 let exact = match penalty {
                     Some(_) => None,
-                    None => match exact_stance_step(&a, &rhs, &lo, &hi) {
+                    None => match if dense { exact_stance_step(&a, &rhs, &lo, &hi) } else { Exact::Unknown } {
                         Exact::Step(d) => Some(d),
                         Exact::Infeasible => None,
                         Exact::Unknown => {
@@ -795,12 +796,14 @@ impl FootTrajectorySolver {
                     let mf = if force_first { MOMENT_SLACK_FACTOR } else { 1.0 };
                     Vector6::new(ws, ws, ws, ws * mf, ws * mf, ws * mf)
                 };
+                let boxed = if exact.is_none() && dense {
+                    dense_box_step(&BoxQp { a: &a, b: &rhs, he: &he, h: &h, w: &slack(), lo: &lot, hi: &hit }, &mut qp.active)
+                } else {
+                    None
+                };
                 if let Some(d) = exact {
                     d
-                } else if let Some(d) = dense_box_step(
-                    &BoxQp { a: &a, b: &rhs, he: &he, h: &h, w: &slack(), lo: &lot, hi: &hit },
-                    &mut qp.active,
-                ) {
+                } else if let Some(d) = boxed {
                     d
                 } else {
                     qp_calls += 1;
@@ -841,7 +844,7 @@ impl FootTrajectorySolver {
                     let ad: f64 = (0..6).map(|j| qp.a_swing[j * qp.npts + i] * free[j]).sum();
                     qp.b_swing[i] - ad >= -1e-12
                 });
-                if clear {
+                if clear && s.qp_solver == QpSolver::Dense {
                     free
                 } else {
                     qp_calls += 1;

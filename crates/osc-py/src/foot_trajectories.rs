@@ -26,7 +26,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The keys of the `settings` dict.
-const SETTING_KEYS: [&str; 21] = [
+const SETTING_KEYS: [&str; 22] = [
     "position_weight",
     "rotation_weight",
     "force_tolerance",
@@ -46,6 +46,7 @@ const SETTING_KEYS: [&str; 21] = [
     "wrench_penalty",
     "sole_depth",
     "differentiation_cutoff",
+    "qp_solver",
     "lowpass_hz",
     "ground_height",
 ];
@@ -161,6 +162,14 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 "wrench_penalty" => b = b.wrench_penalty(pair(py, k, &value)?),
                 "sole_depth" => b = b.sole_depth(number(py, k, &value)?),
                 "differentiation_cutoff" => b = b.differentiation_cutoff(optional_number(py, k, &value)?),
+                "qp_solver" => {
+                    let name: String = value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected \"dense\" or \"clarabel\"")))?;
+                    b = b.qp_solver(match name.as_str() {
+                        "dense" => osc_opt::QpSolver::Dense,
+                        "clarabel" => osc_opt::QpSolver::Clarabel,
+                        other => return Err(input_error(py, format!("settings['{k}']: unknown '{other}' (dense, clarabel)"))),
+                    });
+                }
                 "lowpass_hz" => t = t.lowpass_hz(optional_number(py, k, &value)?),
                 "ground_height" => t = t.ground_height(optional_number(py, k, &value)?),
                 LEVEL_KEY => {

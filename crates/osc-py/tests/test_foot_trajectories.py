@@ -60,7 +60,7 @@ def test_shapes_and_consistency(stride: osc.FootTrajectories) -> None:
     assert r.status.shape == (2, n) and set(np.unique(r.status)) <= STATUSES
     assert r.stance.shape == (2, n) and r.stance.dtype == np.bool_
     assert r.iterations.shape == (2, n) and r.iterations.dtype == np.int64 and (r.iterations <= 30).all()
-    assert r.qp_solves.shape == (2, n) and (r.qp_solves <= r.iterations).all() and r.qp_solves.sum() > 0
+    assert r.qp_solves.shape == (2, n) and (r.qp_solves <= r.iterations).all()  # Clarabel calls: none on subject01 (dense QPs)
     assert r.point_heights.shape == (2, n, 8) and r.point_normal_forces.shape == (2, n, 8)
     assert r.point_positions.shape == (2, n, 8, 3) and r.point_slip.shape == (2, n, 8, 3)
     # The deviations are the difference of the optimal and measured poses.

@@ -179,7 +179,12 @@ pub fn truth_samples(settings: &WalkingTrialSettings) -> Result<TrialTruth, Cont
             s.grf_rate, opt.sample_rate
         )));
     }
-    let samples = contact_truth::contact_consistent_truth(model, &contact, rigid_feet, &s.pattern, &design, opt, s.strides)?;
+    // The truth's feet by the solver's reference path, Clarabel for every QP (the same QPs as
+    // the dense default; the feet it settles on differ where samples stall, and the demo tracks
+    // the trial made this way).
+    let mut truth_opt = opt.clone();
+    truth_opt.qp_solver = osc_opt::QpSolver::Clarabel;
+    let samples = contact_truth::contact_consistent_truth(model, &contact, rigid_feet, &s.pattern, &design, &truth_opt, s.strides)?;
     Ok(TrialTruth { model: osim, contact, design, samples, track_settings })
 }
 

@@ -869,7 +869,8 @@ def optimal_foot_trajectories(
     0.05 N per point], ``max_position_deviation`` [0.05 m], ``max_rotation_deviation``
     [0.35 rad], ``max_deviation_rate`` [[0.2 m/s, 2 rad/s] or None], ``wrench_penalty`` [None or
     [N, N·m]], ``sole_depth`` [0.055 m], ``differentiation_cutoff`` [20 Hz or None],
-    ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
+    ``qp_solver`` ["dense": exact dense steps, Clarabel where they do not settle; "clarabel":
+    every QP by Clarabel, the same solution ~20× slower], ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
     ``level_soles_at`` [None, or the times (right, left) of a foot-flat sample at which each
     sole is levelled with the ground]. Raises ``InputError`` for an unknown key, a value of the
     wrong type or out of range, inputs that do not fit (no force on a foot body, a time range
