@@ -137,10 +137,6 @@ fn foot_positions_and_the_grf_converge_at_first_order() {
 }
 
 #[test]
-#[ignore = "not met since the dense foot-trajectory QPs: the joint angles' observed order from dt, dt/2, dt/4 is 0.74 and \
-            the foot orientations' 0.59 (differences 0.026, 0.016° and 0.048, 0.032°): the runs reach the floor of \
-            ~0.015° / 0.03° (stick–slip of the shear springs; dt/4 vs dt/8 differs more than dt/2 vs dt/4) already \
-            at dt/2. The errors themselves are small (0.065° and 0.14° at the default step)"]
 fn joint_angles_and_foot_orientations_converge_at_first_order() {
     assert_first_order(&[0, 2]);
 }
@@ -151,10 +147,10 @@ fn the_default_step_joint_angle_error_is_a_tenth_of_the_threshold() {
 }
 
 #[test]
-#[ignore = "not met: at dt = 1/600 s the foot position error is 0.21 mm (bound 0.2 mm), the foot orientation error \
-            0.14° (bound 0.1°) and the GRF error 10 N = 1.4 % BW (bound 1.4 N = 0.2 % BW); the joint angles' 0.065° is \
-            within its bound. From dt/2 on the differences stop shrinking (0.016 → 0.027°, 2.5 → 6.3 N): a floor of \
-            about 0.1 mm and 5 N that the step does not set (stick–slip of the shear springs)"]
+#[ignore = "not met: at dt = 1/600 s the foot position error is 0.21 mm (bound 0.2 mm) and the GRF error 9.1 N = \
+            1.2 % BW (bound 1.4 N = 0.2 % BW); joint angles (0.045°) and foot orientations (0.078°) are within their \
+            bounds. From dt/2 on the differences stop shrinking (a floor of about 0.1 mm and 5 N that the step does not \
+            set: stick–slip of the shear springs)"]
 fn the_default_step_foot_and_grf_errors_are_a_tenth_of_the_thresholds() {
     assert_default_step_error(&[1, 2, 3]);
 }

@@ -45,12 +45,7 @@ fn passes() -> Option<&'static Passes> {
 
 fn run() -> Option<Passes> {
     let trial = subject01()?;
-    // The first pass settles ten samples longer than the second: its start-up transient (the left
-    // foot, in stance at the start, takes 4.7 kN in the first sample, 0.75 kN by the third) must be
-    // over before the second pass's own settling window begins, or the second pass tracks it; ten
-    // whole samples keep both passes on the same 600 Hz grid (the data start at 0.5 s).
-    let first_settings = settings().settle_time(0.1 + 10.0 / 600.0).build().unwrap();
-    let first = track(&trial.osim, &trial.motion, &trial.loads, &first_settings, Some(STRIDE)).unwrap();
+    let first = track(&trial.osim, &trial.motion, &trial.loads, &settings().build().unwrap(), Some(STRIDE)).unwrap();
     let again_settings = settings().lowpass_hz(None).build().unwrap();
     let motion = first.simulated_motion().unwrap();
     let loads = first.simulated_loads().unwrap();
@@ -119,8 +114,8 @@ fn the_simulation_becomes_the_measured_data_unchanged() {
 
 /// The issue's criterion: joint angles within 0.1° RMS of the first pass, feet within 0.1 mm.
 #[test]
-#[ignore = "not met: the second pass differs from the first by 1.2–6.9° RMS per joint angle (subtalar_r 6.9°, \
-            subtalar_l 6.4°, hip_adduction_l 3.5°, hip_rotation_r 3.4°, pelvis list 3.1°) and by 4.9 / 5.1 mm RMS in the \
+#[ignore = "not met: the second pass differs from the first by 1.2–6.5° RMS per joint angle (subtalar_r 6.5°, \
+            subtalar_l 6.1°, hip_rotation_r 3.4°, hip_adduction_l 3.3°, pelvis list 3.0°) and by 4.6 / 5.4 mm RMS in the \
             right / left foot position: the foot-trajectory solver does not recover the feet that produced the GRF \
             (its stance samples stall where loaded points sit at the friction cap; see tests/walking_trial.rs)"]
 fn retracking_the_simulation_reproduces_it() {
@@ -179,14 +174,14 @@ fn assert_biased_feet(p: &Passes, key: &str, limit: f64) {
 
 #[test]
 #[ignore = "not met since the controller fixes (met before them at 1.29 / 0.94 mm): with the bias the right foot \
-            sinks 2.29 mm beyond the law's need (left 1.83 mm; unbiased 0.95 / 0.96 mm)"]
+            sinks 2.29 mm beyond the law's need (left 1.90 mm; unbiased 0.98 / 0.96 mm)"]
 fn biased_joint_angles_do_not_push_the_feet_into_the_ground() {
     let Some(p) = passes() else { return };
     assert_biased_feet(p, "penetration_excess_max_mm", 2.0);
 }
 
 #[test]
-#[ignore = "not met: with the bias the feet slide 42.7 / 16.5 mm (right / left); without it 9.0 / 8.1 mm"]
+#[ignore = "not met: with the bias the feet slide 42.7 / 16.3 mm (right / left); without it 9.5 / 8.9 mm"]
 fn biased_joint_angles_do_not_make_the_feet_slide() {
     let Some(p) = passes() else { return };
     assert_biased_feet(p, "sliding_max_mm", 2.0);

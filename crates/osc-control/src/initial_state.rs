@@ -25,9 +25,17 @@ pub fn initial_state(
     let mut dq = vec![0.0; nv];
     let mut next = vec![0.0; model.nq()];
     let mut converged = false;
+    // Dofs that move no foot frame (all-zero Jacobian columns: the MTPs) keep their measured
+    // values: J̄ = M⁻¹ Jᵀ Λ would move them through the inertia coupling without changing the
+    // feet, rotating the toes (and their contact points) away from the rigid feet the optimal
+    // poses were solved for — 4.7 kN on subject01's loaded left foot at the first sample.
+    let mut moves_a_foot = vec![true; nv];
     for _ in 0..20 {
         compute_all_terms(model, data, &q, &zero)?;
         task.update(model, data)?;
+        for (k, flag) in moves_a_foot.iter_mut().enumerate() {
+            *flag = (0..m).any(|r| task.jacobian[(r, k)] != 0.0);
+        }
         let mut err = 0.0f64;
         for (t, target) in targets.iter().enumerate() {
             let x = get_frame_placement(model, data, task.frames()[t])?;
@@ -44,7 +52,7 @@ pub fn initial_state(
             break;
         }
         for k in 0..nv {
-            dq[k] = (0..m).map(|b| task.jbar_t[(b, k)] * e[b]).sum();
+            dq[k] = if moves_a_foot[k] { (0..m).map(|b| task.jbar_t[(b, k)] * e[b]).sum() } else { 0.0 };
         }
         integrate(model, &q, &dq, &mut next)?;
         q.copy_from_slice(&next);
@@ -64,7 +72,7 @@ pub fn initial_state(
             e[row] = vt[r] - jv;
         }
     }
-    for k in 0..nv {
+    for k in (0..nv).filter(|&k| moves_a_foot[k]) {
         v[k] += (0..m).map(|b| task.jbar_t[(b, k)] * e[b]).sum::<f64>();
     }
     Ok((q, v))
