@@ -122,8 +122,8 @@ fn the_demo_trial_tracks_through_and_is_compared_with_the_truth() {
 /// Issue 5's known answer on a whole walking stride: on the trial without offsets and noise,
 /// unfiltered, the optimal feet should be the true feet (whose contact forces the GRF are).
 #[test]
-#[ignore = "not met: on the ideal trial (measured feet 0.18 mm RMS from the truth) the optimal feet are 6.4 / 5.4 mm RMS \
-            from the true ones, every stance sample Stalled. The contact evaluation is not the cause (the rigid foot equals \
+#[ignore = "not met: on the ideal trial (measured feet 0.18 mm RMS from the truth) the optimal feet are 3.9 / 4.2 mm RMS \
+            from the true ones (6.4 / 5.4 before the dense QPs), most stance samples Stalled. The contact evaluation is not the cause (the rigid foot equals \
             the full model to 1e-12); at the true poses 2–5 loaded points are at the friction cap (the truth's feet slide: \
             it was made with the same solver), where the shear has no derivative along the slip and the SQP drifts"]
 fn the_optimal_feet_of_the_ideal_trial_are_the_true_feet() {
