@@ -5,10 +5,8 @@
 
 use crate::controller::FootTarget;
 use osc_core::spatial::{exp3, log3, Force, Motion, Se3, Vector3};
-use crate::error::ControlError;
-use osc_io::filter::{smoothing_parameter_for_cutoff, Smoothing, SmoothingSpline};
-use osc_opt::{left_jacobian, FootMotion};
-use osc_core::spatial::Se3 as Pose;
+use osc_io::filter::SmoothingSpline;
+use osc_opt::FootMotion;
 
 /// Quintic Hermite basis on `s ∈ [0, 1]` (value, first and second derivative in s) for the end
 /// values `(p0, p0', p0'', p1'', p1', p1)`, the derivatives scaled to s.
@@ -53,54 +51,6 @@ fn hermite3(b: &[[f64; 6]; 3], h: f64, x: [Vector3<f64>; 6]) -> [Vector3<f64>; 3
         *o /= h.powi(d as i32);
     }
     out
-}
-
-/// Smooth differentiation of a foot's pose trajectory on a uniform grid, as
-/// [`osc_opt::differentiate()`] (quintic splines on the position and on the rotation vector of a
-/// chart centred on the middle sample's rotation), but with per-sample data weights `w`: the
-/// spline minimises `Σ w_k |x_k − s(t_k)|² + p ∫ |s⁽³⁾|²` with `p` set for `cutoff_hz` at unit
-/// weight. Large weights on the loaded samples keep the smoothed poses on the solver's (whose
-/// contact wrench matches the measured one) and leave the smoothing to the light samples, where
-/// the solver's poses jump (toe-off) and the contact force does not care.
-pub fn differentiate_weighted(time: &[f64], poses: &[Pose], cutoff_hz: Option<f64>, w: &[f64]) -> Result<Vec<FootMotion>, ControlError> {
-    let n = time.len();
-    if poses.len() != n || w.len() != n || n < 6 {
-        return Err(ControlError::WrongCount { what: "poses and weights of a foot trajectory (≥ 6 samples)", expected: n.max(6), got: poses.len().min(w.len()) });
-    }
-    let r_ref = poses[n / 2].rot;
-    let smoothing = match cutoff_hz {
-        None => Smoothing::Interpolate,
-        Some(fc) => Smoothing::Parameter(smoothing_parameter_for_cutoff((time[n - 1] - time[0]) / (n - 1) as f64, fc, 5, 0.5)?),
-    };
-    let mut cols = vec![vec![0.0; n]; 6];
-    for (k, x) in poses.iter().enumerate() {
-        let phi = log3(&(x.rot * r_ref.transpose()));
-        for j in 0..3 {
-            cols[j][k] = x.trans[j];
-            cols[3 + j][k] = phi[j];
-        }
-    }
-    let splines = cols.iter().map(|c| SmoothingSpline::fit_weighted(time, c, Some(w), 5, smoothing)).collect::<Result<Vec<_>, _>>()?;
-    let at = |t: f64, d: usize| {
-        (
-            Vector3::new(splines[0].eval(t, d), splines[1].eval(t, d), splines[2].eval(t, d)),
-            Vector3::new(splines[3].eval(t, d), splines[4].eval(t, d), splines[5].eval(t, d)),
-        )
-    };
-    let h = 1e-6 * (time[n - 1] - time[0]).max(1e-3);
-    Ok(time
-        .iter()
-        .map(|&t| {
-            let ((p, phi), (v, dphi), (a, ddphi)) = (at(t, 0), at(t, 1), at(t, 2));
-            let jl = left_jacobian(&phi);
-            let djl = (left_jacobian(&at(t + h, 0).1) - left_jacobian(&at(t - h, 0).1)) / (2.0 * h);
-            FootMotion {
-                pose: Pose { rot: exp3(&phi) * r_ref, trans: p },
-                velocity: Motion::new(v, jl * dphi),
-                acceleration: Motion::new(a, jl * ddphi + djl * dphi),
-            }
-        })
-        .collect())
 }
 
 /// The tracking reference on a uniform sample grid `t0 + k h`, `k < n`.
@@ -199,49 +149,5 @@ mod tests {
         for i in 0..3 {
             assert!((r[i].x - f(0.4 * h)[i]).abs() < 1e-12, "derivative {i}: {} vs {}", r[i].x, f(0.4 * h)[i]);
         }
-    }
-}
-
-#[cfg(test)]
-mod weighted_tests {
-    use super::*;
-    use osc_core::spatial::Se3;
-
-    fn poses() -> (Vec<f64>, Vec<Se3>) {
-        let time: Vec<f64> = (0..60).map(|k| k as f64 / 600.0).collect();
-        // A smooth motion with a step in the middle (as the solver's poses at toe-off).
-        let poses = time
-            .iter()
-            .enumerate()
-            .map(|(k, &t)| {
-                let jump = if k >= 30 { 0.01 } else { 0.0 };
-                Se3 { rot: exp3(&Vector3::new(0.3 * t, 0.1, -2.0 * t * t)), trans: Vector3::new(t, 0.05 * (20.0 * t).sin() + jump, 0.0) }
-            })
-            .collect();
-        (time, poses)
-    }
-
-    #[test]
-    fn unit_weights_are_the_optimisers_differentiation_and_large_ones_keep_their_samples() {
-        let (time, poses) = poses();
-        let ones = vec![1.0; time.len()];
-        let a = differentiate_weighted(&time, &poses, Some(20.0), &ones).unwrap();
-        let b = osc_opt::differentiate(&time, &poses, Some(20.0)).unwrap();
-        for (x, y) in a.iter().zip(&b) {
-            assert!((x.pose.trans - y.pose.trans).norm() < 1e-12);
-            assert!((x.velocity.ang - y.velocity.ang).norm() < 1e-9 && (x.acceleration.lin - y.acceleration.lin).norm() < 1e-7);
-        }
-        // Heavy weights on the first half: those samples stay put, the step is smoothed after it.
-        let w: Vec<f64> = (0..time.len()).map(|k| if k < 30 { 1e9 } else { 1.0 }).collect();
-        let c = differentiate_weighted(&time, &poses, Some(20.0), &w).unwrap();
-        for k in 0..30 {
-            assert!((c[k].pose.trans - poses[k].trans).norm() < 1e-6, "sample {k}");
-            assert!(log3(&(c[k].pose.rot * poses[k].rot.transpose())).norm() < 1e-6, "sample {k}");
-        }
-        assert!((b[25].pose.trans - poses[25].trans).norm() > 1e-4, "unit weights smooth the step");
-        assert!(differentiate_weighted(&time, &poses, Some(20.0), &ones[1..]).is_err());
-        let mut bad = ones.clone();
-        bad[3] = 0.0;
-        assert!(differentiate_weighted(&time, &poses, Some(20.0), &bad).is_err());
     }
 }

@@ -6,7 +6,7 @@ use crate::controller::{FootTarget, OscController};
 use crate::error::ControlError;
 use crate::initial_state::initial_state;
 use crate::metrics::compute_metrics;
-use crate::reference::{differentiate_weighted, TrackingReference};
+use crate::reference::TrackingReference;
 use crate::simulation::{distal_dofs, SimulationSettings, Simulator, StepReference};
 use crate::track_settings::TrackSettings;
 use crate::tracking_result::{FootSeries, PointSample, TrackingResult, WallTime};
@@ -87,7 +87,7 @@ pub fn track(
                 }
             }
             w.iter_mut().zip(&near).filter(|(_, n)| **n).for_each(|(x, _)| *x *= eps);
-            differentiate_weighted(&solution.time, &poses, opt.differentiation_cutoff, &w)
+            Ok(osc_opt::differentiate_weighted(&solution.time, &poses, opt.differentiation_cutoff, Some(&w))?)
         })
         .collect::<Result<Vec<_>, ControlError>>()?;
     wall.optimal_feet = t.elapsed().as_secs_f64();

@@ -36,11 +36,19 @@ pub fn left_jacobian(phi: &Vector3<f64>) -> Matrix3<f64> {
 /// the poses at `time`, evaluated back at `time`. `time` must be uniform when `cutoff_hz` is
 /// given (the cutoff→smoothing-parameter relation assumes it).
 pub fn differentiate(time: &[f64], poses: &[Se3], cutoff_hz: Option<f64>) -> Result<Vec<FootMotion>> {
-    if time.len() != poses.len() || time.len() < 6 {
+    differentiate_weighted(time, poses, cutoff_hz, None)
+}
+
+/// As [`differentiate`], with per-sample data weights `w` (positive; `None`: all 1): the
+/// splines minimise `Σ w_k |x_k − s(t_k)|² + p ∫ |s⁽³⁾|²`, `p` set for `cutoff_hz` at unit
+/// weight, so heavy samples stay near their poses and light ones take the smoothing.
+pub fn differentiate_weighted(time: &[f64], poses: &[Se3], cutoff_hz: Option<f64>, w: Option<&[f64]>) -> Result<Vec<FootMotion>> {
+    if time.len() != poses.len() || time.len() < 6 || w.is_some_and(|w| w.len() != time.len()) {
         return Err(OptError::BadMeasurement(format!(
-            "differentiate: {} times and {} poses (at least 6 needed)",
+            "differentiate: {} times, {} poses{} (at least 6 needed)",
             time.len(),
-            poses.len()
+            poses.len(),
+            w.map_or(String::new(), |w| format!(" and {} weights", w.len()))
         )));
     }
     let n = time.len();
@@ -61,7 +69,7 @@ pub fn differentiate(time: &[f64], poses: &[Se3], cutoff_hz: Option<f64>) -> Res
         }
     }
     let splines: Vec<SmoothingSpline> =
-        cols.iter().map(|c| SmoothingSpline::fit(time, c, 5, smoothing)).collect::<std::result::Result<_, _>>()?;
+        cols.iter().map(|c| SmoothingSpline::fit_weighted(time, c, w, 5, smoothing)).collect::<std::result::Result<_, _>>()?;
     let at = |t: f64, d: usize| -> (Vector3<f64>, Vector3<f64>) {
         (
             Vector3::new(splines[0].eval(t, d), splines[1].eval(t, d), splines[2].eval(t, d)),
@@ -87,4 +95,47 @@ pub fn differentiate(time: &[f64], poses: &[Se3], cutoff_hz: Option<f64>) -> Res
         });
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod weighted_tests {
+    use super::*;
+
+    fn poses() -> (Vec<f64>, Vec<Se3>) {
+        let time: Vec<f64> = (0..60).map(|k| k as f64 / 600.0).collect();
+        // A smooth motion with a step in the middle (as the solver's poses at toe-off).
+        let poses = time
+            .iter()
+            .enumerate()
+            .map(|(k, &t)| {
+                let jump = if k >= 30 { 0.01 } else { 0.0 };
+                Se3 { rot: exp3(&Vector3::new(0.3 * t, 0.1, -2.0 * t * t)), trans: Vector3::new(t, 0.05 * (20.0 * t).sin() + jump, 0.0) }
+            })
+            .collect();
+        (time, poses)
+    }
+
+    #[test]
+    fn unit_weights_are_the_optimisers_differentiation_and_large_ones_keep_their_samples() {
+        let (time, poses) = poses();
+        let ones = vec![1.0; time.len()];
+        let a = differentiate_weighted(&time, &poses, Some(20.0), Some(&ones)).unwrap();
+        let b = differentiate(&time, &poses, Some(20.0)).unwrap();
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.pose.trans - y.pose.trans).norm() < 1e-12);
+            assert!((x.velocity.ang - y.velocity.ang).norm() < 1e-9 && (x.acceleration.lin - y.acceleration.lin).norm() < 1e-7);
+        }
+        // Heavy weights on the first half: those samples stay put, the step is smoothed after it.
+        let w: Vec<f64> = (0..time.len()).map(|k| if k < 30 { 1e9 } else { 1.0 }).collect();
+        let c = differentiate_weighted(&time, &poses, Some(20.0), Some(&w)).unwrap();
+        for k in 0..30 {
+            assert!((c[k].pose.trans - poses[k].trans).norm() < 1e-6, "sample {k}");
+            assert!(log3(&(c[k].pose.rot * poses[k].rot.transpose())).norm() < 1e-6, "sample {k}");
+        }
+        assert!((b[25].pose.trans - poses[25].trans).norm() > 1e-4, "unit weights smooth the step");
+        assert!(differentiate_weighted(&time, &poses, Some(20.0), Some(&ones[1..])).is_err());
+        let mut bad = ones.clone();
+        bad[3] = 0.0;
+        assert!(differentiate_weighted(&time, &poses, Some(20.0), Some(&bad)).is_err());
+    }
 }

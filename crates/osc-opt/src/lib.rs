@@ -98,7 +98,7 @@ pub mod measurement;
 pub mod settings;
 pub mod solver;
 
-pub use differentiate::{differentiate, left_jacobian, FootMotion};
+pub use differentiate::{differentiate, differentiate_weighted, left_jacobian, FootMotion};
 pub use error::{OptError, Result};
 pub use measurement::{opensim_contact, opensim_contact_levelled, opensim_measurement, OpenSimFoot};
 pub use settings::{QpSolver, Settings, SettingsBuilder};
