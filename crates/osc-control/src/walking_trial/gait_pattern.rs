@@ -87,7 +87,7 @@ pub struct FootGeometry {
 }
 
 /// Quintic smoothstep: 0 → 1 on [0, 1] with zero first and second derivatives at both ends.
-fn smoothstep(x: f64) -> f64 {
+pub(super) fn smoothstep(x: f64) -> f64 {
     let x = x.clamp(0.0, 1.0);
     x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
 }

@@ -15,7 +15,7 @@
 //! then kept on that part; the free moment is shared like the weight.
 
 use super::design::DesignedStride;
-use super::gait_pattern::{FootGeometry, GaitPattern};
+use super::gait_pattern::{smoothstep, FootGeometry, GaitPattern};
 use crate::error::ControlError;
 use nalgebra::{Matrix6, Vector6};
 use osc_contact::{ContactModel, GroundReaction};
@@ -35,11 +35,6 @@ pub struct TrialSample {
     pub grf: Vec<GroundReaction>,
     /// Per foot, the ground wrench (world axes, about the world origin).
     pub wrenches: Vec<Force>,
-}
-
-fn smoothstep(x: f64) -> f64 {
-    let x = x.clamp(0.0, 1.0);
-    x * x * x * (10.0 + x * (-15.0 + 6.0 * x))
 }
 
 /// How much of the load a foot may take at stance phase `s` (0 in swing): ramps of
