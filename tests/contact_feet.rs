@@ -180,6 +180,47 @@ fn default_layout_assumes_no_axis() {
     }
 }
 
+/// A lifted pair (a rounded heel, upturned toes) sits `lift · L` above the sole plane, on either
+/// body; the other pairs stay on it; a non-finite lift is refused naming the pair.
+#[test]
+fn lifted_pairs_sit_above_the_sole_plane() {
+    let mut b = ModelBuilder::new("flat foot"); // z up (the default gravity)
+    let i = Inertia::from_com(1.0, Vector3::zeros(), Matrix3::identity() * 1e-3);
+    let heel = b.add_joint(ModelBuilder::WORLD, "root", JointKind::FreeFlyer, Se3::identity(), i).unwrap();
+    b.add_frame("heel", heel, Se3::identity()).unwrap();
+    let toes = b
+        .add_joint(heel, "mtp", JointKind::Revolute { axis: Vector3::z() }, Se3::from_translation(Vector3::new(0.2, 0.0, 0.0)), i)
+        .unwrap();
+    b.add_frame("toes", toes, Se3::identity()).unwrap();
+    let model = b.build().unwrap();
+    let pairs = [
+        SolePair { forward: -0.1, half_width: 0.1, lift: 0.05, on_toes: false },
+        SolePair::flat(0.1, 0.12, false),
+        SolePair::flat(0.9, 0.2, false),
+        SolePair { forward: 1.4, half_width: 0.1, lift: 0.02, on_toes: true },
+    ];
+    let layout = SoleLayout::default().with_sole_depth(0.05).with_pairs(pairs);
+    let contact = ContactModel::builder().foot(FootSpec::default_layout("f", "heel", "toes").layout(layout)).build(&model).unwrap();
+    let mut data = Data::new(&model);
+    forward_kinematics(&model, &mut data, &model.neutral()).unwrap();
+    for (k, p) in contact.points().iter().enumerate() {
+        let x = data.o_m_i[p.joint].transform_point(&p.local);
+        let pair = pairs[k / 2];
+        let side = if k % 2 == 0 { -1.0 } else { 1.0 };
+        // lateral = forward × up = x × z = −y.
+        let expect = Vector3::new(pair.forward * 0.2, -side * pair.half_width * 0.2, pair.lift * 0.2 - 0.05);
+        assert!((x - expect).norm() < 1e-12, "point {k}: {x:?} vs {expect:?}");
+        assert_eq!(p.frame, if pair.on_toes { "toes" } else { "heel" });
+    }
+    let mut bad = pairs;
+    bad[3].lift = f64::NAN;
+    let err = ContactModel::builder()
+        .foot(FootSpec::default_layout("f", "heel", "toes").layout(layout.with_pairs(bad)))
+        .build(&model)
+        .unwrap_err();
+    assert!(matches!(&err, ContactError::Layout { reason, .. } if reason.contains("pair 3")), "{err}");
+}
+
 #[test]
 fn ground_reaction_matches_hand_calculations() {
     // The OpenSim treadmill surface: y = −0.0075 m, normal +y.

@@ -197,6 +197,12 @@ fn settings_are_validated() {
         e(Settings::builder().belt_velocity(Vector3::new(f64::INFINITY, 0.0, 0.0))),
         OptError::InvalidSetting { name: "belt_velocity", .. }
     ));
+    let mut pairs = Settings::default().sole_pairs;
+    pairs[1].half_width = -0.1;
+    assert!(matches!(e(Settings::builder().sole_pairs(pairs)), OptError::InvalidSetting { name: "sole_pairs", .. }));
+    pairs[1].half_width = 0.1;
+    pairs[0].lift = f64::NAN;
+    assert!(matches!(e(Settings::builder().sole_pairs(pairs)), OptError::InvalidSetting { name: "sole_pairs", .. }));
     println!("{}", e(Settings::builder().weights(0.0, 1.0)));
     let s = Settings::default();
     assert_eq!(s.law.name(), ContactLaw::from(AndersonLaw::default()).name());

@@ -9,8 +9,8 @@
 //! penetration, swing, foot-flat convergence); the issue's thresholds are in the ignored
 //! `subject01_meets_the_issue_thresholds` (COP and sliding are out of reach of the 8-point sole,
 //! see the crate docs). For exploring, `OSC_LAW=gerritsen|hunt`, `OSC_DEPTH=<m>`,
-//! `OSC_PENALTY=<N>,<N·m>`, `OSC_RATE=<m/s>,<rad/s>|none` and `OSC_LEVEL=0` (default layout)
-//! change the settings, `OSC_TRACE=1` prints every sixth stance sample, `OSC_DUMP=<path>` writes
+//! `OSC_PENALTY=<N>,<N·m>`, `OSC_RATE=<m/s>,<rad/s>|none`, `OSC_SOLE=<12 numbers>` (the sole's
+//! pairs, see [`sole_pairs`]) and `OSC_LEVEL=0` (default layout) change the settings, `OSC_TRACE=1` prints every sixth stance sample, `OSC_DUMP=<path>` writes
 //! every sample of the stride to `<path>.right` and `<path>.left` (time, stance, status,
 //! iterations, Clarabel calls, |force residual| N, free moment error N·m, COP error mm, position
 //! deviation mm), for comparing two versions sample by sample.
@@ -51,6 +51,14 @@ fn cop_bound(cops: &[f64], len: f64) -> f64 {
     (0..=2000).map(|i| rms(lo - len + (hi - lo + len) * i as f64 / 2000.0)).fold(f64::INFINITY, f64::min)
 }
 
+/// `OSC_SOLE`'s pairs: 12 numbers, (forward, half width, lift) of the heel, midfoot, metatarsal
+/// and toes pairs (fractions of the heel-to-MTP length; the last pair on the toes).
+fn sole_pairs(spec: &str) -> [SolePair; 4] {
+    let v: Vec<f64> = spec.split(',').map(|x| x.trim().parse().expect("OSC_SOLE: 12 numbers")).collect();
+    assert_eq!(v.len(), 12, "OSC_SOLE: 12 numbers");
+    std::array::from_fn(|k| SolePair { forward: v[3 * k], half_width: v[3 * k + 1], lift: v[3 * k + 2], on_toes: k == 3 })
+}
+
 fn run() -> Option<(Solution, Vec<Figures>)> {
     let dir = shared_dir()?.join("data/opensim-gait2392");
     let locks: Vec<(String, Option<f64>)> =
@@ -81,6 +89,7 @@ fn run() -> Option<(Solution, Vec<Figures>)> {
             Err(_) => Settings::default().max_deviation_rate,
         })
         .belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
+        .sole_pairs(std::env::var("OSC_SOLE").ok().map_or(Settings::default().sole_pairs, |p| sole_pairs(&p)))
         .build()
         .unwrap();
     let ground = Ground::new(Vector3::new(0.0, -0.0075, 0.0), Vector3::y(), Vector3::zeros()).unwrap();
@@ -291,5 +300,36 @@ fn subject01_meets_the_issue_thresholds() {
         assert!(fig.free_moment_rms <= 1.0, "foot {f}: free moment RMS {} N·m", fig.free_moment_rms);
         assert!(fig.slide_max <= 2e-3, "foot {f}: slide {} m", fig.slide_max);
         let _ = (fig.cop_max, fig.free_moment_max);
+    }
+}
+
+/// Levelling a sole keeps its pairs' lifts: at the foot-flat pose each point of a layout with a
+/// lifted heel-back pair and toe pair sits its lift above where the flat layout's point sits.
+#[test]
+fn levelled_soles_keep_the_lift_of_their_pairs() {
+    let Some(dir) = shared_dir().map(|d| d.join("data/opensim-gait2392")) else { return };
+    let locks: Vec<(String, Option<f64>)> =
+        ["lumbar_extension", "lumbar_bending", "lumbar_rotation"].iter().map(|c| (c.to_string(), Some(0.0))).collect();
+    let osim = osc::io::osim::load_osim(dir.join("subject01_simbody.osim"), &locks).unwrap();
+    let model = &osim.model;
+    let lifted = sole_pairs("-0.05,0.1,0.06, 0.1,0.12,0, 0.9,0.2,0, 1.42,0.12,0.02");
+    let flat = lifted.map(|p| SolePair { lift: 0.0, ..p });
+    let ground = Ground::new(Vector3::new(0.0, -0.0075, 0.0), Vector3::y(), Vector3::zeros()).unwrap();
+    let pose = |roll: f64| osc::core::spatial::Se3 {
+        rot: osc::core::spatial::exp3(&Vector3::new(roll, 0.05, -0.1)),
+        trans: Vector3::new(0.3, 0.05, 0.1),
+    };
+    let flat_poses = [pose(0.02), pose(-0.2)];
+    let l = 0.183643f64.hypot(0.00110925); // subject01's heel-to-MTP length along the sole
+    let feet = |pairs| {
+        let settings = Settings::builder().sole_pairs(pairs).build().unwrap();
+        opensim_contact_levelled(model, &settings, ground, &flat_poses).unwrap().1
+    };
+    for (f, (a, b)) in feet(lifted).iter().zip(&feet(flat)).enumerate() {
+        for (k, (pa, pb)) in a.points().iter().zip(b.points()).enumerate() {
+            let (ha, hb) = (flat_poses[f].transform_point(pa).y, flat_poses[f].transform_point(pb).y);
+            let lift = lifted[k / 2].lift * l;
+            assert!((ha - hb - lift).abs() < 1e-12, "foot {f} point {k}: {} mm above the flat layout's, lift {} mm", (ha - hb) * 1e3, lift * 1e3);
+        }
     }
 }

@@ -29,11 +29,22 @@ fn grf_settings() -> TrackSettingsBuilder {
 /// The defaults, changed by the environment for exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp,
 /// s⁻²>, OSC_EXPECTED=model, OSC_REF_WEIGHT=<W>, OSC_TRANSITION=<window s>,<weight>,
 /// OSC_DISTAL_KP=<joint-tracking units>, OSC_PELVIS=<translation Kp N/m>,<rotation Kp N·m/rad>,
-/// OSC_DECOUPLED=1 (the dynamically decoupled joint tracking).
+/// OSC_DECOUPLED=1 (the dynamically decoupled joint tracking), OSC_ROTATION_WEIGHT=<the optimal
+/// feet's rotation weight, 1/rad²>, OSC_CUTOFF=<the foot reference's smoothing cutoff, Hz>.
 fn explored() -> TrackSettingsBuilder {
     let env = |k: &str| std::env::var(k).ok();
     let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
     let mut builder = defaults().substeps(substeps);
+    let rotation_weight = env("OSC_ROTATION_WEIGHT").and_then(|s| s.parse::<f64>().ok());
+    let cutoff = env("OSC_CUTOFF").and_then(|s| s.parse::<f64>().ok());
+    if rotation_weight.is_some() || cutoff.is_some() {
+        let d = osc::opt::Settings::default();
+        let opt = osc::opt::Settings::builder()
+            .belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
+            .weights(1.0, rotation_weight.unwrap_or(d.rotation_weight))
+            .differentiation_cutoff(cutoff.or(d.differentiation_cutoff));
+        builder = builder.optimisation(opt);
+    }
     let mut c = TrackSettings::default().controller;
     if let Some(kp) = env("OSC_KP").and_then(|s| s.parse::<f64>().ok()) {
         c = ControllerSettings { foot_kp: kp, foot_kv: 2.0 * kp.sqrt(), ..c };

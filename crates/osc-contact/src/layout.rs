@@ -21,16 +21,27 @@ impl PointSpec {
     }
 }
 
-/// One medial–lateral pair of sole points: `forward` and `half_width` are fractions of the
-/// heel-to-MTP length `L` (see [`SoleLayout`]).
+/// One medial–lateral pair of sole points: `forward`, `half_width` and `lift` are fractions of
+/// the heel-to-MTP length `L` (see [`SoleLayout`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolePair {
     /// Distance ahead of the heel origin, as a fraction of `L`.
     pub forward: f64,
     /// Half the distance between the two points, as a fraction of `L`.
     pub half_width: f64,
+    /// Height of the pair above the sole plane, as a fraction of `L` (0 for a flat sole): points
+    /// on the rounded back of the heel or the upturned toes, which touch only when the foot
+    /// pitches onto them, so that the contact rolls instead of pivoting on one pair.
+    pub lift: f64,
     /// The pair belongs to the toes body (else to the heel body).
     pub on_toes: bool,
+}
+
+impl SolePair {
+    /// A pair on the sole plane.
+    pub const fn flat(forward: f64, half_width: f64, on_toes: bool) -> Self {
+        SolePair { forward, half_width, lift: 0.0, on_toes }
+    }
 }
 
 /// The default sole layout: 4 pairs of points (8 per foot; 16 for two feet, as the paper).
@@ -40,15 +51,15 @@ pub struct SolePair {
 /// `forward = (m − (m·up) up)/L` with `L = |m − (m·up) up|`, `lateral = forward × up`. Point
 /// `k` of a pair is at
 ///
-/// `forward_k L · forward ± half_width_k L · lateral − sole_depth · up`   (heel frame),
+/// `forward_k L · forward ± half_width_k L · lateral + (lift_k L − sole_depth) · up`   (heel frame),
 ///
 /// then, for pairs on the toes, expressed in the toes frame (at the neutral MTP angle). The
 /// sole plane thus lies `sole_depth` below the heel-body origin, parallel to the ground of the
 /// neutral pose. Order: the pairs in order, each `−lateral` first.
 ///
 /// Defaults (fractions of `L`): heel (0.10, ±0.12), midfoot (0.50, ±0.15), metatarsal heads
-/// (0.90, ±0.20) on the heel body; toes (1.22, ±0.15) on the toes body; `sole_depth = 0`. For
-/// OpenSim's gait2392 (`calcn_*`, `toes_*`: x forward, y up, z right; origin of the calcaneus
+/// (0.90, ±0.20) on the heel body; toes (1.22, ±0.15) on the toes body; all flat (`lift = 0`);
+/// `sole_depth = 0`. For OpenSim's gait2392 (`calcn_*`, `toes_*`: x forward, y up, z right; origin of the calcaneus
 /// at the heel, of the toes at the MTP joint) `up = y`, `forward ≈ x`, `lateral = z`. In
 /// subject01's `calcn_r`, L = 0.1836 m and the points are, in mm, (18, 0, ∓22), (92, 0, ∓28),
 /// (165, 0, ∓37), and on `toes_r` (40, 2, ∓28) (the MTP is 2 mm below the heel origin).
@@ -57,6 +68,13 @@ pub struct SolePair {
 /// `calcn` origin is 52–60 mm above the belt (y = −0.0075 m) in foot-flat, so its loaded sole
 /// is that far below the origin: set `sole_depth` accordingly (minus the penetration the law
 /// needs under load) rather than rely on the default.
+///
+/// The default sole is 206 mm long in subject01 (heel pair 18 mm ahead of the calcaneus origin,
+/// toe pair 224 mm), shorter than the foot its markers outline (`R.Heel` 20 mm behind the
+/// origin, `R.Toe.Tip` 271 mm ahead) and flat, so it pivots where a foot rolls: over a stance its
+/// COP can cover at most 206 mm of belt, the measured one covers 368 mm (`BENCHMARKS.md`,
+/// issue 5). [`SoleLayout::with_pairs`] gives other soles, e.g. a rounded heel (a lifted pair
+/// behind the heel pair) and toe-tip points.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SoleLayout {
     pub pairs: [SolePair; 4],
@@ -68,10 +86,10 @@ impl Default for SoleLayout {
     fn default() -> Self {
         SoleLayout {
             pairs: [
-                SolePair { forward: 0.10, half_width: 0.12, on_toes: false },
-                SolePair { forward: 0.50, half_width: 0.15, on_toes: false },
-                SolePair { forward: 0.90, half_width: 0.20, on_toes: false },
-                SolePair { forward: 1.22, half_width: 0.15, on_toes: true },
+                SolePair::flat(0.10, 0.12, false),
+                SolePair::flat(0.50, 0.15, false),
+                SolePair::flat(0.90, 0.20, false),
+                SolePair::flat(1.22, 0.15, true),
             ],
             sole_depth: 0.0,
         }
@@ -85,6 +103,12 @@ impl SoleLayout {
         self
     }
 
+    /// The layout with other pairs (checked when the points are made).
+    pub fn with_pairs(mut self, pairs: [SolePair; 4]) -> Self {
+        self.pairs = pairs;
+        self
+    }
+
     /// The 8 points of one foot, `lift` \[m\] above the sole plane (the sphere radius for the
     /// sphere law, so that the spheres touch it; 0 for point laws).
     pub fn points(&self, model: &Model, foot: &str, heel: &str, toes: &str, lift: f64) -> Result<Vec<PointSpec>> {
@@ -93,10 +117,10 @@ impl SoleLayout {
             return Err(err(format!("sole depth {} and lift {} must be finite", self.sole_depth, lift)));
         }
         for (k, p) in self.pairs.iter().enumerate() {
-            if !(p.forward.is_finite() && p.half_width.is_finite() && p.half_width >= 0.0) {
+            if !(p.forward.is_finite() && p.half_width.is_finite() && p.half_width >= 0.0 && p.lift.is_finite()) {
                 return Err(err(format!(
-                    "pair {k}: forward {} must be finite, half width {} finite and ≥ 0",
-                    p.forward, p.half_width
+                    "pair {k}: forward {} and lift {} must be finite, half width {} finite and ≥ 0",
+                    p.forward, p.lift, p.half_width
                 )));
             }
         }
@@ -131,7 +155,7 @@ impl SoleLayout {
         let mut out = Vec::with_capacity(8);
         for p in &self.pairs {
             for side in [-1.0, 1.0] {
-                let x = fwd * (p.forward * l) + lat * (side * p.half_width * l) + up * (lift - self.sole_depth);
+                let x = fwd * (p.forward * l) + lat * (side * p.half_width * l) + up * (lift + p.lift * l - self.sole_depth);
                 if p.on_toes {
                     out.push(PointSpec { frame: toes.to_string(), position: t_h.transform_point(&x) });
                 } else {

@@ -127,6 +127,11 @@ impl TrackSettingsBuilder {
         self.opt = self.opt.sole_depth(m);
         self
     }
+    /// The sole's point pairs ([`osc_opt::Settings::sole_pairs`]).
+    pub fn sole_pairs(mut self, pairs: [osc_contact::SolePair; 4]) -> Self {
+        self.opt = self.opt.sole_pairs(pairs);
+        self
+    }
     /// Replaces the optimisation settings builder as a whole (the belt, law, rate and depth set
     /// above are then those of `opt`).
     pub fn optimisation(mut self, opt: osc_opt::SettingsBuilder) -> Self {

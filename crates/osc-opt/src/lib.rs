@@ -90,7 +90,10 @@
 //! while the 8-point sole spans 206 mm: no placement of it gets below 17 mm RMS without
 //! sliding; 5 mm needs a sole ≥ 0.30 m long, i.e. rolling heel and toe geometry (curved soles
 //! with more points) or an MTP joint with toe-tip points. In those samples the SQP ends
-//! `Stalled` at the force-first least-squares point; foot-flat converges.
+//! `Stalled` at the force-first least-squares point; foot-flat converges. The sole is a setting
+//! ([`Settings::sole_pairs`], lifted pairs for a rounded heel or toes): a sole spanning the
+//! marker-outlined foot with a rounded heel brings the right foot's COP error to 12.5 mm RMS but
+//! the left's up to 21.6 mm (BENCHMARKS.md), so the default stays the flat 206 mm sole.
 
 pub mod differentiate;
 pub mod error;

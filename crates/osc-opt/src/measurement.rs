@@ -33,7 +33,12 @@ impl OpenSimFoot {
     }
 }
 
-/// The contact model of gait2392 feet: the default 8-point layout per foot, `settings.sole_depth`
+/// The sole layout of the settings: their pairs, `sole_depth` below the heel origin.
+fn sole_layout(settings: &Settings) -> SoleLayout {
+    SoleLayout::default().with_pairs(settings.sole_pairs).with_sole_depth(settings.sole_depth)
+}
+
+/// The contact model of gait2392 feet: the settings' 8-point layout per foot, `settings.sole_depth`
 /// below the calcaneus origin, on `ground` (its belt replaced by the settings'), with the
 /// settings' law; and the rigid feet (points captured at the model's neutral configuration:
 /// subject01's mtp angles are 0 throughout).
@@ -42,7 +47,7 @@ pub fn opensim_contact(model: &Model, settings: &Settings, ground: Ground) -> Re
     let contact = ContactModel::builder()
         .law(settings.law.clone())
         .ground(ground)
-        .opensim_feet(SoleLayout::default().with_sole_depth(settings.sole_depth))
+        .opensim_feet(sole_layout(settings))
         .build(model)?;
     let mut data = Data::new(model);
     forward_kinematics(model, &mut data, &model.neutral()).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
@@ -80,15 +85,19 @@ pub fn opensim_contact_levelled(
         let heel_id = model.frame_id(heel).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
         let o_m_h = get_frame_placement(model, &data, heel_id).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
         let h_m_o = o_m_h.inverse();
-        // The default layout's points (sole depth 0) in the heel frame.
-        let probe = ContactModel::builder().foot(FootSpec::default_layout(name, heel, toes)).build(model)?;
+        // The layout's points (sole depth 0, so a point's height along the layout's `up` is its
+        // pair's lift) in the heel frame.
+        let probe = ContactModel::builder()
+            .foot(FootSpec::default_layout(name, heel, toes).layout(sole_layout(settings).with_sole_depth(0.0)))
+            .build(model)?;
+        let up0 = o_m_h.rot.transpose() * (-model.gravity() / model.gravity().norm());
         let up = x.rot.transpose() * n; // the ground normal in the heel frame at foot-flat
         let pts = probe
             .points()
             .iter()
             .map(|p| {
                 let b = h_m_o.transform_point(&data.o_m_i[p.joint].transform_point(&p.local));
-                let b = b - up * up.dot(&b) - up * (settings.sole_depth - lift);
+                let b = b - up * (up.dot(&b) + settings.sole_depth - lift - up0.dot(&b));
                 PointSpec::new(heel, [b.x, b.y, b.z])
             })
             .collect();

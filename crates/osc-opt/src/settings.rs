@@ -1,7 +1,7 @@
 //! Settings of the optimisation, through a validated builder ([`SettingsBuilder::build`]).
 
 use crate::error::{OptError, Result};
-use osc_contact::{AndersonLaw, ContactLaw, PointKinematics, PointState};
+use osc_contact::{AndersonLaw, ContactLaw, PointKinematics, PointState, SoleLayout, SolePair};
 use osc_core::spatial::Vector3;
 
 /// What the solver does, fixed once built (see the field docs for units and defaults).
@@ -58,6 +58,9 @@ pub struct Settings {
     /// foot-flat, less the ≈1.5 mm the default Anderson law sits above the plane under a
     /// quarter of body weight per point.
     pub sole_depth: f64,
+    /// The sole's four point pairs for [`crate::opensim_contact`] (fractions of the heel-to-MTP
+    /// length, [`SoleLayout`]). Default: [`SoleLayout::default`]'s flat 206 mm sole.
+    pub sole_pairs: [SolePair; 4],
     /// Low-pass cutoff of the smooth differentiation of the solution \[Hz\]; `None`: interpolate.
     /// Default 20 Hz.
     pub differentiation_cutoff: Option<f64>,
@@ -148,6 +151,7 @@ impl SettingsBuilder {
                 swing_clearance: f64::NAN,
                 differentiation_cutoff: Some(20.0),
                 sole_depth: 0.055,
+                sole_pairs: SoleLayout::default().pairs,
                 wrench_penalty: None,
                 max_position_deviation: 0.05,
                 max_rotation_deviation: 0.35,
@@ -216,6 +220,10 @@ impl SettingsBuilder {
         self.s.sole_depth = metres;
         self
     }
+    pub fn sole_pairs(mut self, pairs: [SolePair; 4]) -> Self {
+        self.s.sole_pairs = pairs;
+        self
+    }
     pub fn differentiation_cutoff(mut self, hz: Option<f64>) -> Self {
         self.s.differentiation_cutoff = hz;
         self
@@ -282,6 +290,13 @@ impl SettingsBuilder {
         }
         if !s.sole_depth.is_finite() {
             return bad("sole_depth", s.sole_depth, "must be finite");
+        }
+        for p in &s.sole_pairs {
+            for (value, ok) in [(p.forward, p.forward.is_finite()), (p.lift, p.lift.is_finite()), (p.half_width, p.half_width.is_finite() && p.half_width >= 0.0)] {
+                if !ok {
+                    return bad("sole_pairs", value, "forward and lift must be finite, half widths finite and ≥ 0");
+                }
+            }
         }
         s.swing_clearance = match self.clearance {
             Some(c) if c.is_finite() => c,

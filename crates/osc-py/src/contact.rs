@@ -7,6 +7,7 @@
 use crate::arrays::{array_from_fn, read_matrix, read_vector, shape, vector_out};
 use crate::errors::{contact_error, detach_and_map, input_error, py_repr, type_name};
 use crate::model::PyModel;
+use crate::sole_pairs::read_sole_pairs;
 use numpy::{PyArray1, PyArray2};
 use osc_contact::{
     AndersonLaw, ContactError, ContactLaw, ContactModel, ContactOutput, ContactState, FootSpec, GerritsenLaw, Ground,
@@ -229,7 +230,8 @@ fn foot_str(py: Python<'_>, what: &str, spec: &Bound<'_, PyDict>, key: &str) -> 
 }
 
 /// One foot of the `feet` dict: `{"heel": str, "toes": str}` (the default 8-point layout on the
-/// two bodies) or `{"frame": str, "points": (n, 3), "bodies": [str] * n}` (explicit points).
+/// two bodies, or with `"pairs"` another one, see `read_sole_pairs`) or `{"frame": str, "points":
+/// (n, 3), "bodies": [str] * n}` (explicit points).
 fn read_foot(py: Python<'_>, name: &str, spec: &Bound<'_, PyAny>, layout: SoleLayout) -> PyResult<FootSpec> {
     let what = format!("feet['{name}']");
     let dict = spec.cast::<PyDict>().map_err(|_| {
@@ -243,10 +245,10 @@ fn read_foot(py: Python<'_>, name: &str, spec: &Bound<'_, PyAny>, layout: SoleLa
     })?;
     for key in dict.keys() {
         let key: String = key.extract().unwrap_or_default();
-        if !["heel", "toes", "frame", "points", "bodies"].contains(&key.as_str()) {
+        if !["heel", "toes", "pairs", "frame", "points", "bodies"].contains(&key.as_str()) {
             return Err(input_error(
                 py,
-                format!("{what}: unknown key '{key}' (known: heel, toes, frame, points, bodies)"),
+                format!("{what}: unknown key '{key}' (known: heel, toes, pairs, frame, points, bodies)"),
             ));
         }
     }
@@ -256,7 +258,14 @@ fn read_foot(py: Python<'_>, name: &str, spec: &Bound<'_, PyAny>, layout: SoleLa
     let points = dict.get_item("points")?;
     match (heel, toes, frame, points) {
         (Some(heel), Some(toes), None, None) if dict.get_item("bodies")?.is_none() => {
+            let layout = match dict.get_item("pairs")? {
+                Some(pairs) => layout.with_pairs(read_sole_pairs(py, &format!("{what}['pairs']"), &pairs)?),
+                None => layout,
+            };
             Ok(FootSpec::default_layout(name, &heel, &toes).layout(layout))
+        }
+        (None, None, Some(_), Some(_)) if dict.get_item("pairs")?.is_some() => {
+            Err(input_error(py, format!("{what}: 'pairs' goes with 'heel' and 'toes' (the sole layout), not with explicit 'points'")))
         }
         (None, None, Some(frame), Some(points)) => {
             let pwhat = format!("{what}['points']");

@@ -6,6 +6,7 @@ use crate::model::PyModel;
 use crate::opensim::{as_path, load_external, read_time_range, PyExternalLoads, PyTable};
 use numpy::{PyArray1, PyArray2};
 use crate::contact::read_law;
+use crate::sole_pairs::read_sole_pairs;
 use osc_control::{ControlError, ControllerSettings, CoordinateGains, ExpectedWrench, JointTracking, TrackSettings, TrackingResult};
 use osc_core::spatial::Vector3;
 use osc_io::inverse_dynamics::AppliedLoads;
@@ -32,7 +33,7 @@ pub fn control_error(py: Python<'_>, e: ControlError) -> PyErr {
     }
 }
 
-const SETTING_KEYS: [&str; 21] = [
+const SETTING_KEYS: [&str; 22] = [
     "belt_velocity",
     "ground_height",
     "sample_rate",
@@ -40,6 +41,7 @@ const SETTING_KEYS: [&str; 21] = [
     "law",
     "law_parameters",
     "sole_depth",
+    "sole_pairs",
     "substeps",
     "settle_time",
     "stance_threshold",
@@ -95,6 +97,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             "sample_rate" => b.sample_rate(num(&value)?),
             "lowpass_hz" => b.lowpass_hz(if value.is_none() { None } else { Some(num(&value)?) }),
             "sole_depth" => b.sole_depth(num(&value)?),
+            "sole_pairs" => b.sole_pairs(read_sole_pairs(py, "settings['sole_pairs']", &value)?),
             "substeps" => b.substeps(value.extract().map_err(|_| input_error(py, "settings['substeps']: expected an integer ≥ 1"))?),
             "settle_time" => b.settle_time(num(&value)?),
             "stance_threshold" => b.stance_threshold(num(&value)?),

@@ -220,6 +220,36 @@ def test_default_gait_feet_on_the_built_in_model() -> None:
     assert e.point_positions.shape == (16, 3) and e.foot_wrenches.shape == (2, 6) and e.tau.shape == (model.nv,)
 
 
+def test_sole_pairs_lift_and_move_the_layout_points() -> None:
+    """``pairs`` replaces the default layout's four pairs: a lifted heel-back pair sits its lift
+    (a fraction of the heel-to-MTP length) above the sole plane, the toe pair moves forward."""
+    model = osc.Model.human_lower_body()
+    depth = osc.Model.human_lower_body_sole_depth()
+    pairs = [(-0.05, 0.1, 0.06, False), (0.1, 0.12, 0.0, False), (0.9, 0.2, 0.0, False), (1.42, 0.12, 0.0, True)]
+    feet = {"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": pairs}}
+    c = osc.ContactModel(model, "gerritsen", feet=feet, sole_depth=depth)
+    default = osc.ContactModel(model, "gerritsen", feet={"right": {"heel": "calcn_r", "toes": "toes_r"}}, sole_depth=depth)
+    q = np.array([{co.name: co.default_value for co in model.coordinates}[n] for n in model.coordinate_names])
+    heights = c.evaluate(q, np.zeros(model.nv)).heights
+    x = c.evaluate(q, np.zeros(model.nv)).point_positions[:, 0]
+    # Heel-to-MTP length: the toes pair's default forward fraction 1.22 spans the default points.
+    x0 = default.evaluate(q, np.zeros(model.nv)).point_positions[:, 0]
+    length = (x0[6] - x0[0]) / (1.22 - 0.10)
+    np.testing.assert_allclose(heights[:2], 0.06 * length, atol=1e-9)
+    np.testing.assert_allclose(heights[2:], 0.0, atol=1e-9)
+    np.testing.assert_allclose(x[6] - x[2], (1.42 - 0.1) * length, rtol=1e-6)
+    assert c.point_frames == ["calcn_r"] * 6 + ["toes_r"] * 2
+    bad = [(0.1, 0.1, 0.0, False)] * 3
+    with pytest.raises(osc.InputError, match=re.escape("feet['right']['pairs']: expected four (forward, half_width, lift, on_toes) entries, got 3 entries")):
+        osc.ContactModel(model, feet={"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": bad}})
+    with pytest.raises(osc.InputError, match=re.escape("feet['right']['pairs'][3]: expected (forward, half_width, lift, on_toes)")):
+        osc.ContactModel(model, feet={"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": bad + [(1.0, "wide", 0.0, True)]}})
+    with pytest.raises(osc.InputError, match="pair 1: forward 0.1 and lift NaN must be finite"):
+        osc.ContactModel(model, feet={"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": [pairs[0], (0.1, 0.1, math.nan, False), pairs[2], pairs[3]]}})
+    with pytest.raises(osc.InputError, match="'pairs' goes with 'heel' and 'toes'"):
+        osc.ContactModel(model, feet={"f": {"frame": "calcn_r", "points": np.zeros((1, 3)), "pairs": pairs}})
+
+
 def test_contact_errors(foot: osc.Model) -> None:
     c = contact(foot, "anderson")
     q, v = q_at(foot, 0.0), np.zeros(foot.nv)

@@ -177,6 +177,10 @@ def test_input_errors_without_shared_data(tmp_path: Path) -> None:
         osc.optimal_foot_trajectories(model, motion, None)  # type: ignore[arg-type]
     with pytest.raises(osc.InputError, match="^settings: unknown key 'x'"):
         osc.optimal_foot_trajectories(model, motion, missing, {"x": 1})
+    with pytest.raises(osc.InputError, match=re.escape("settings['sole_pairs']: expected four (forward, half_width, lift, on_toes) entries")):
+        osc.optimal_foot_trajectories(model, motion, missing, {"sole_pairs": [(0.1, 0.1, 0.0, False)]})
+    with pytest.raises(osc.InputError, match="sole_pairs"):
+        osc.optimal_foot_trajectories(model, motion, missing, {"sole_pairs": [(0.1, -0.1, 0.0, False)] * 4})
     with pytest.raises(osc.InputError, match="^time_range"):
         osc.optimal_foot_trajectories(model, motion, missing, time_range=(1.0, 0.0))
     with pytest.raises(osc.ModelFileNotFoundError):
@@ -194,7 +198,7 @@ def test_garbage_never_crashes(tmp_path: Path) -> None:
         (1.0,), (1.0, 2.0), (1.0, 2.0, 3.0), np.zeros((2, 2)), np.array(1.0), np.float64(2.0), np.int64(3),
         np.zeros(3, dtype=complex), iter([1.0, 2.0]), memoryview(b"xy"), model, motion,
     ]  # fmt: skip
-    keys = ["position_weight", "max_iterations", "law", "law_parameters", "belt_velocity", "max_deviation_rate", "wrench_penalty", "differentiation_cutoff", "lowpass_hz", "ground_height", "level_soles_at", "swing_clearance"]
+    keys = ["position_weight", "max_iterations", "sole_pairs", "law", "law_parameters", "belt_velocity", "max_deviation_rate", "wrench_penalty", "differentiation_cutoff", "lowpass_hz", "ground_height", "level_soles_at", "swing_clearance"]
     for g in garbage:
         calls: list[Any] = [
             lambda: osc.optimal_foot_trajectories(g, motion, missing),

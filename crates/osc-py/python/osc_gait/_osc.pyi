@@ -501,7 +501,8 @@ def track(
     the Rust ``TrackSettings``'):
 
     - data and contact: ``belt_velocity`` [vx, vy, vz] m/s, ``ground_height`` m (None: from the
-      COP), ``sample_rate`` Hz, ``lowpass_hz`` (None: no filter), ``sole_depth`` m, ``law``
+      COP), ``sample_rate`` Hz, ``lowpass_hz`` (None: no filter), ``sole_depth`` m,
+      ``sole_pairs`` (``_SolePairs``: the sole layout's four point pairs), ``law``
       ("anderson", "gerritsen", "hunt_crossley") and ``law_parameters`` (as ``ContactModel``'s),
       ``settle_time`` s, ``stance_threshold`` N;
     - controller: ``foot_kp`` s⁻² and ``foot_kv`` s⁻¹ (unset: 2√Kp), ``joint_kp``, ``joint_kv``,
@@ -572,10 +573,17 @@ _LawName: TypeAlias = Literal["gerritsen", "anderson", "hunt_crossley"]
 """
 _LawParameters: TypeAlias = Mapping[str, float | Sequence[float]]
 """Changes to a law's defaults, by the names above (a float, or a sequence for a group)."""
+_SolePairs: TypeAlias = Sequence[tuple[float, float, float, bool]]
+"""The sole layout's four medial–lateral point pairs (8 points), each ``(forward, half_width, lift,
+on_toes)``: distance ahead of the heel body's origin, half the pair's width and height above the
+sole plane (a rounded heel or toe), all as fractions of the heel-to-MTP length, and whether the
+pair is on the toes body. Default ``[(0.10, 0.12, 0, False), (0.50, 0.15, 0, False), (0.90,
+0.20, 0, False), (1.22, 0.15, 0, True)]``: a flat sole 206 mm long on subject01."""
 _Foot: TypeAlias = Mapping[str, Any]
 """A foot: ``{"heel": body, "toes": body}`` (the default 8-point sole layout, ``sole_depth`` below
-the heel body's origin; the foot frame is the heel body's) or ``{"frame": name, "points": (n, 3),
-"bodies": [name] * n}`` (explicit points [m] in the frames ``bodies``, default all in ``frame``)."""
+the heel body's origin; the foot frame is the heel body's; ``"pairs": _SolePairs`` for another
+layout) or ``{"frame": name, "points": (n, 3), "bodies": [name] * n}`` (explicit points [m] in the
+frames ``bodies``, default all in ``frame``)."""
 
 @final
 class ContactState:
@@ -868,7 +876,8 @@ def optimal_foot_trajectories(
     [[0, 0, 0] m/s], ``stance_threshold`` [20 N], ``swing_clearance`` [where the law gives
     0.05 N per point], ``max_position_deviation`` [0.05 m], ``max_rotation_deviation``
     [0.35 rad], ``max_deviation_rate`` [[0.2 m/s, 2 rad/s] or None], ``wrench_penalty`` [None or
-    [N, N·m]], ``sole_depth`` [0.055 m], ``differentiation_cutoff`` [20 Hz or None],
+    [N, N·m]], ``sole_depth`` [0.055 m], ``sole_pairs`` [``_SolePairs``, the default flat sole],
+    ``differentiation_cutoff`` [20 Hz or None],
     ``qp_solver`` ["dense": exact dense steps, Clarabel where they do not settle; "clarabel":
     every QP by Clarabel, the same solution ~20× slower], ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
     ``level_soles_at`` [None, or the times (right, left) of a foot-flat sample at which each
