@@ -78,7 +78,7 @@ fn feet_accelerate_as_desired_when_the_contact_wrench_is_the_expected_one() {
         let feet: Vec<FrameId> = feet.iter().map(|f| model.frame_id(f).unwrap()).collect();
         let mut data = Data::new(&model);
         let mut rng = Rng::new(21);
-        for tracking in [JointTracking::Pd, JointTracking::Decoupled] {
+        for tracking in [JointTracking::Pd, JointTracking::Decoupled, JointTracking::DecoupledRoot] {
             let settings = ControllerSettings::builder().joint_tracking(tracking).build().unwrap();
             let mut ctl = OscController::new(&model, &feet, settings).unwrap();
             for _ in 0..5 {
@@ -95,9 +95,31 @@ fn feet_accelerate_as_desired_when_the_contact_wrench_is_the_expected_one() {
                 assert!(e < 1e-9, "{name} {tracking:?}: N τ_j moved the feet ({e:e})");
                 assert!(ctl.tau_null.amax() > 1e-3, "{name}: the joint term is not exercised");
                 assert_eq!(ctl.residuals().len(), 6);
+                if tracking == JointTracking::DecoupledRoot {
+                    check_root_decoupled(&model, &mut data, &ctl, &c);
+                }
             }
         }
     }
+}
+
+/// `DecoupledRoot`: `τ_j = M S_r (q̈_ref + Kp e + Kv ė)_root + (Kp e + Kv ė)_joints`, rebuilt
+/// from the mass matrix and the gains.
+fn check_root_decoupled(model: &Model, data: &mut Data, ctl: &OscController, c: &Case) {
+    let nv = model.nv();
+    let m = osc::core::crba(model, data, &c.q).unwrap().clone();
+    let mut e = vec![0.0; nv];
+    osc::core::difference(model, &c.q, &c.q_ref, &mut e).unwrap();
+    let (kp, kv) = ctl.joint_gains();
+    let root = ctl.root_dofs();
+    let pd = |k: usize| kp[k] * e[k] + kv[k] * (c.v_ref[k] - c.v[k]);
+    let a = DVector::from_fn(nv, |k, _| if root.contains(&k) { c.a_ref[k] + pd(k) } else { 0.0 });
+    let mut expect = &m * a;
+    for k in (0..nv).filter(|k| !root.contains(k)) {
+        expect[k] += pd(k);
+    }
+    let err = common::rel_err(ctl.tau_joint.as_slice(), expect.as_slice());
+    assert!(err < 1e-12, "DecoupledRoot τ_j relative error {err:e}");
 }
 
 #[test]

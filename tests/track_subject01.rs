@@ -29,8 +29,9 @@ fn grf_settings() -> TrackSettingsBuilder {
 /// The defaults, changed by the environment for exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp,
 /// s⁻²>, OSC_EXPECTED=model, OSC_REF_WEIGHT=<W>, OSC_TRANSITION=<window s>,<weight>,
 /// OSC_DISTAL_KP=<joint-tracking units>, OSC_PELVIS=<translation Kp N/m>,<rotation Kp N·m/rad>,
-/// OSC_DECOUPLED=1 (the dynamically decoupled joint tracking), OSC_ROTATION_WEIGHT=<the optimal
-/// feet's rotation weight, 1/rad²>, OSC_CUTOFF=<the foot reference's smoothing cutoff, Hz>.
+/// OSC_DECOUPLED=1 (the dynamically decoupled joint tracking; `root`: `DecoupledRoot`),
+/// OSC_ROOT_KP=<the pelvis dofs' Kp, s⁻² for the decoupled variants>, OSC_ROTATION_WEIGHT=<the
+/// optimal feet's rotation weight, 1/rad²>, OSC_CUTOFF=<the foot reference's smoothing cutoff, Hz>.
 fn explored() -> TrackSettingsBuilder {
     let env = |k: &str| std::env::var(k).ok();
     let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
@@ -58,8 +59,16 @@ fn explored() -> TrackSettingsBuilder {
             c.coordinate_gains.push(CoordinateGains { coordinate: n.into(), kp, kv: 2.0 * (kp * m).sqrt() });
         }
     }
-    if env("OSC_DECOUPLED").is_some() {
-        c.joint_tracking = JointTracking::Decoupled;
+    match env("OSC_DECOUPLED").as_deref() {
+        Some("root") => c.joint_tracking = JointTracking::DecoupledRoot,
+        Some(_) => c.joint_tracking = JointTracking::Decoupled,
+        None => {}
+    }
+    if let Some(v) = env("OSC_ROOT_KP") {
+        let kp: f64 = v.parse().unwrap();
+        for n in ["pelvis_tx", "pelvis_ty", "pelvis_tz", "pelvis_tilt", "pelvis_list", "pelvis_rotation"] {
+            c.coordinate_gains.push(CoordinateGains { coordinate: n.into(), kp, kv: 2.0 * kp.sqrt() });
+        }
     }
     builder = builder.controller(c);
     if env("OSC_EXPECTED").as_deref() == Some("model") {

@@ -101,6 +101,11 @@ impl OscController {
         &self.task
     }
 
+    /// The root joint's dofs (the pelvis), whose `τ` are the residuals.
+    pub fn root_dofs(&self) -> std::ops::Range<usize> {
+        self.residual_dofs.clone()
+    }
+
     /// The residuals: `τ` on the root joint's dofs (the pelvis).
     pub fn residuals(&self) -> &[f64] {
         &self.tau.as_slice()[self.residual_dofs.clone()]
@@ -192,6 +197,17 @@ impl OscController {
                     self.scratch[k] = a_ref[k] + jkp[k] * self.dq[k] + jkv[k] * (v_ref[k] - v[k]);
                 }
                 self.tau_joint.gemv(1.0, &data.mass_matrix, &self.scratch, 0.0);
+            }
+            JointTracking::DecoupledRoot => {
+                for k in 0..nv {
+                    let root = self.residual_dofs.contains(&k);
+                    self.scratch[k] =
+                        if root { a_ref[k] + jkp[k] * self.dq[k] + jkv[k] * (v_ref[k] - v[k]) } else { 0.0 };
+                }
+                self.tau_joint.gemv(1.0, &data.mass_matrix, &self.scratch, 0.0);
+                for k in (0..nv).filter(|k| !self.residual_dofs.contains(k)) {
+                    self.tau_joint[k] += jkp[k] * self.dq[k] + jkv[k] * (v_ref[k] - v[k]);
+                }
             }
         }
         self.task.project_null_space(self.tau_joint.as_slice(), self.tau_null.as_mut_slice())?;

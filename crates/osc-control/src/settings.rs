@@ -10,11 +10,19 @@ pub enum JointTracking {
     Pd,
     /// Dynamically decoupled: `τ_j = M (q̈_exp + Kp e + Kv ė)`.
     Decoupled,
+    /// Decoupled for the root (pelvis) dofs, PD for the others:
+    /// `τ_j = M S_r (q̈_exp + Kp e + Kv ė)_r + (Kp e + Kv ė)_joints` (root gains in s⁻², s⁻¹).
+    /// The paper's PD leaves the pelvis to a weak spring (400 N/m on 72 kg): the body then does
+    /// not accelerate as measured and the residuals carry the difference, `m (a_com,sim −
+    /// a_com,measured)`; feeding the measured pelvis accelerations through `M` lets the joints
+    /// carry it instead (subject01: residual force RMS 298 / 174 / 188 → 250 / 183 / 158 N,
+    /// moments 102 / 37 / 86 → 87 / 29 / 63 N·m, BENCHMARKS.md).
+    DecoupledRoot,
 }
 
 /// One coordinate's own joint-tracking gains, in place of [`ControllerSettings::joint_kp`] and
 /// [`ControllerSettings::joint_kv`] (same units: N·m/rad and N·m·s/rad, or N/m and N·s/m, for
-/// the PD; s⁻² and s⁻¹ for the decoupled variant).
+/// the PD; s⁻² and s⁻¹ for the decoupled variant and the root dofs of `DecoupledRoot`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CoordinateGains {
     /// A dof name of the model (an OpenSim coordinate); resolved by [`crate::OscController::new`].

@@ -454,6 +454,7 @@ impl Simulator {
             }
         }
         let (jkp, jkv) = self.controller.joint_gains();
+        let root = self.controller.root_dofs();
         for k in 0..nv {
             self.joint_rate[k] = dt * jkp[k] * (reference.v[k] - v[k]) + dt * jkv[k] * reference.a[k];
         }
@@ -465,15 +466,19 @@ impl Simulator {
             for c in 0..nv {
                 let mm = data.mass_matrix[(r, c)];
                 // The joint tracking's stiffness: N (PD) or N M = M − JᵀΛJ (decoupled).
-                let nj = match s.joint_tracking {
-                    JointTracking::Pd => {
-                        let mut jt_jbar = 0.0;
-                        for b in 0..m {
-                            jt_jbar += j[(b, r)] * jbar_t[(b, c)];
-                        }
-                        (if r == c { 1.0 } else { 0.0 }) - jt_jbar
+                let decoupled = match s.joint_tracking {
+                    JointTracking::Pd => false,
+                    JointTracking::Decoupled => true,
+                    JointTracking::DecoupledRoot => root.contains(&c),
+                };
+                let nj = if decoupled {
+                    mm - jtlj[(r, c)]
+                } else {
+                    let mut jt_jbar = 0.0;
+                    for b in 0..m {
+                        jt_jbar += j[(b, r)] * jbar_t[(b, c)];
                     }
-                    JointTracking::Decoupled => mm - jtlj[(r, c)],
+                    (if r == c { 1.0 } else { 0.0 }) - jt_jbar
                 };
                 let ctrl = ckv * jtlj[(r, c)] + (dt * jkv[c] + dt * dt * jkp[c]) * nj;
                 self.ctrl_matrix[(r, c)] = ctrl;

@@ -133,7 +133,8 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 controller.joint_tracking = match text(&value)?.as_str() {
                     "pd" => JointTracking::Pd,
                     "decoupled" => JointTracking::Decoupled,
-                    other => return Err(input_error(py, format!("settings['joint_tracking']: unknown '{other}' (pd, decoupled)"))),
+                    "decoupled_root" => JointTracking::DecoupledRoot,
+                    other => return Err(input_error(py, format!("settings['joint_tracking']: unknown '{other}' (pd, decoupled, decoupled_root)"))),
                 };
                 b
             }

@@ -85,3 +85,6 @@ def test_track_settings_reach_the_controller_and_refuse_bad_values() -> None:
                 "law_parameters": {"friction": (0.7, 0.5)}}  # fmt: skip
     result = osc.track(*args, settings=settings, time_range=trial.time_range)
     assert result.metrics["time_range_s"] == pytest.approx(list(trial.time_range))
+    root = osc.track(*args, settings={**trial.settings, "joint_tracking": "decoupled_root"}, time_range=trial.time_range)
+    pd = osc.track(*args, settings=trial.settings, time_range=trial.time_range)
+    assert np.isfinite(root.tau).all() and not np.allclose(root.tau, pd.tau)

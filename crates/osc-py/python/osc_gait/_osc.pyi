@@ -506,7 +506,9 @@ def track(
       ("anderson", "gerritsen", "hunt_crossley") and ``law_parameters`` (as ``ContactModel``'s),
       ``settle_time`` s, ``stance_threshold`` N;
     - controller: ``foot_kp`` s⁻² and ``foot_kv`` s⁻¹ (unset: 2√Kp), ``joint_kp``, ``joint_kv``,
-      ``joint_tracking`` ("pd", "decoupled"), ``coordinate_gains`` {coordinate: kp or (kp, kv)},
+      ``joint_tracking`` ("pd"; "decoupled"; "decoupled_root": decoupled for the pelvis dofs,
+      so that the body follows the measured pelvis accelerations, PD for the joints),
+      ``coordinate_gains`` {coordinate: kp or (kp, kv)},
       ``task_damping``, ``distal_joint_kp`` (the MTPs; None: the common gains),
       ``expected_wrench`` ("measured": the measured GRF fed forward, METHOD §3; "model": the
       contact model's at the current state);
