@@ -235,6 +235,27 @@ def test_track(capsys: pytest.CaptureFixture[str], trial: Path, tmp_path: Path, 
     assert stdout.rstrip().endswith(f"report: {out / 'report.md'}")
 
 
+def test_track_settings_file(capsys: pytest.CaptureFixture[str], trial: Path, tmp_path: Path, fake_track: list[dict[str, Any]]) -> None:
+    """--settings passes a JSON object's keys to track; the options override them; a missing
+    file, bad JSON or a non-object is a one-line error before any tracking."""
+    path = tmp_path / "settings.json"
+    path.write_text('{"joint_tracking": "decoupled_root", "sample_rate": 120, "sole_pairs": [[0.1, 0.12, 0, false], [0.5, 0.15, 0, false], [0.9, 0.2, 0, false], [1.22, 0.15, 0, true]]}')
+    status, _, err = run(capsys, *track_args(trial, tmp_path / "run", "--settings", path, "--sample-rate", "300"))
+    assert status == 0, err
+    settings = fake_track[0]["settings"]
+    assert settings["joint_tracking"] == "decoupled_root" and settings["sample_rate"] == 300.0
+    assert settings["sole_pairs"][3] == [1.22, 0.15, 0, True]
+    for text, fragment in [(None, "No such file"), ("{", "not JSON (Expecting property name"), ("[1]", "expected a JSON object of track settings, got list")]:
+        bad = tmp_path / "bad.json"
+        if text is None:
+            bad.unlink(missing_ok=True)
+        else:
+            bad.write_text(text)
+        status, _, err = run(capsys, *track_args(trial, tmp_path / "bad_run", "--settings", bad))
+        assert_one_line_error(status, err, f"--settings {bad}", fragment)
+    assert len(fake_track) == 1
+
+
 def test_track_defaults(capsys: pytest.CaptureFixture[str], trial: Path, tmp_path: Path, fake_track: list[dict[str, Any]]) -> None:
     status, _, err = run(capsys, *track_args(trial, tmp_path / "run"))
     assert status == 0, err

@@ -208,8 +208,29 @@ def _tracker() -> Any:
     return track
 
 
+def settings_file(path: str | None) -> dict[str, Any]:
+    """The ``osc_gait.track`` settings in a JSON file (an object; its keys are checked by
+    ``track``, which names an unknown one); ``{}`` without a file."""
+    if path is None:
+        return {}
+    import json
+
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except OSError as e:
+        raise CliError(f"--settings {path}: {e.strerror or e}") from e
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as e:
+        raise CliError(f"--settings {path}: not JSON ({e.msg} at line {e.lineno}, column {e.colno})") from e
+    if not isinstance(value, dict):
+        raise CliError(f"--settings {path}: expected a JSON object of track settings, got {type(value).__name__}")
+    return value
+
+
 def settings_from(args: argparse.Namespace) -> dict[str, Any]:
-    settings: dict[str, Any] = {}
+    """The settings file's, then the options' (which win)."""
+    settings: dict[str, Any] = settings_file(getattr(args, "settings", None))
     size = builtin_size(args.model)
     if args.sole_depth is not None:
         settings["sole_depth"] = args.sole_depth

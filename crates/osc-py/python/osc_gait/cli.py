@@ -99,6 +99,9 @@ def _build() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser
     p.add_argument("--law", choices=("anderson", "gerritsen", "hunt_crossley"), help="contact law (default: the tracker's)")
     p.add_argument("--sole-depth", type=float, metavar="D",
                    help="the soles below the calcn origin (m; default: the built-in model's own, else the tracker's 0.055)")  # fmt: skip
+    p.add_argument("--settings", metavar="FILE.json",
+                   help="more osc_gait.track settings as a JSON object (e.g. {\"joint_tracking\": \"decoupled_root\", "
+                        "\"sole_pairs\": [...]}); the options above override its keys")  # fmt: skip
     p.add_argument("--title", help="the report's title")
     p.add_argument("--out", required=True, metavar="DIR", help="folder for the results and the report (created)")
     _add_common(p)
