@@ -55,18 +55,19 @@ fn hermite3(b: &[[f64; 6]; 3], h: f64, x: [Vector3<f64>; 6]) -> [Vector3<f64>; 3
 
 /// The tracking reference on a uniform sample grid `t0 + k h`, `k < n`.
 #[derive(Clone, Debug)]
-pub struct TrackingReference {
+pub struct TrackingReference<'a> {
     pub t0: f64,
     pub h: f64,
     /// Per foot, per sample: the smoothed optimal foot motion.
     pub feet: Vec<Vec<FootMotion>>,
     /// Per foot, per sample: the measured ground wrench on the foot, world axes about the origin.
     pub wrenches: Vec<Vec<Force>>,
-    /// Per dof, the filtered measured coordinate.
-    pub coordinates: Vec<SmoothingSpline>,
+    /// Per dof, the filtered measured coordinate (shared with the measured feet and the
+    /// inverse dynamics).
+    pub coordinates: &'a [SmoothingSpline],
 }
 
-impl TrackingReference {
+impl TrackingReference<'_> {
     pub fn nsamples(&self) -> usize {
         self.feet.first().map_or(0, |f| f.len())
     }
@@ -118,9 +119,7 @@ impl TrackingReference {
     /// The filtered measured coordinates and their first two derivatives at `t`.
     pub fn coordinates_into(&self, t: f64, q: &mut [f64], v: &mut [f64], a: &mut [f64]) {
         for (k, sp) in self.coordinates.iter().enumerate() {
-            q[k] = sp.eval(t, 0);
-            v[k] = sp.eval(t, 1);
-            a[k] = sp.eval(t, 2);
+            [q[k], v[k], a[k]] = sp.derivatives::<3>(t);
         }
     }
 }

@@ -15,11 +15,11 @@ use crate::settings::{ControllerSettings, CoordinateGains};
 use osc_contact::{ContactModel, ContactState, FootEvaluation, Ground, GroundReaction, PointState, RigidFoot, WrenchPoint};
 use osc_core::spatial::{Force, Se3, Vector3};
 use osc_core::{get_frame_placement, Data, FrameId, Model, TaskSpace};
-use osc_io::filter::{OpenSimIdProcessing, SmoothingSpline};
-use osc_io::inverse_dynamics::{inverse_dynamics, AppliedLoads, InverseDynamicsSettings};
-use osc_io::osim::{MotionType, OsimModel};
+use osc_io::coordinate_splines::CoordinateSplines;
+use osc_io::inverse_dynamics::{inverse_dynamics_of, AppliedLoads};
+use osc_io::osim::OsimModel;
 use osc_io::table::Table;
-use osc_opt::{differentiate, opensim_contact, opensim_measurement, FootTrajectorySolver, OpenSimFoot, SampleStatus};
+use osc_opt::{differentiate, measurement_of, opensim_contact, FootTrajectorySolver, OpenSimFoot, SampleStatus};
 use std::time::Instant;
 
 fn bad(msg: String) -> ControlError {
@@ -44,7 +44,7 @@ pub fn track(
 
     // Filter.
     let t = Instant::now();
-    let (splines, rotational) = coordinate_splines(osim, motion, settings.lowpass_hz)?;
+    let coordinates = coordinate_splines(osim, motion, settings.lowpass_hz)?;
     wall.filter = t.elapsed().as_secs_f64();
 
     // Measured feet: the loads per foot, the ground, the contact model and the measurement.
@@ -57,7 +57,7 @@ pub fn track(
     let ground = Ground::new(up * ground_height, up, opt.belt_velocity)?;
     let (contact, rigid_feet) = opensim_contact(model, opt, ground)?;
     let (grf, foot_specs) = foot_columns(loads, &contact)?;
-    let measurement = opensim_measurement(osim, motion, &grf, &foot_specs, (s0, a1), opt, settings.lowpass_hz)?;
+    let measurement = measurement_of(model, &coordinates.splines, &grf, &foot_specs, (s0, a1), opt)?;
     wall.measured_feet = t.elapsed().as_secs_f64();
 
     // Optimal feet.
@@ -101,7 +101,7 @@ pub fn track(
         h: 1.0 / opt.sample_rate,
         feet: motions,
         wrenches: measurement.feet.iter().map(|f| f.wrenches.clone()).collect(),
-        coordinates: splines,
+        coordinates: &coordinates.splines,
     };
     let n = reference.nsamples();
     let (nq, nv) = (model.nq(), model.nv());
@@ -156,7 +156,7 @@ pub fn track(
 
     // Inverse dynamics of the same data, then the metrics.
     let t = Instant::now();
-    let id = inverse_dynamics(osim, motion, Some(loads), &InverseDynamicsSettings { lowpass_hz: settings.lowpass_hz, time_range: Some((a0, a1)) })?;
+    let id = inverse_dynamics_of(osim, &coordinates, Some(loads), Some((a0, a1)))?;
     let feet = (0..nfeet)
         .map(|f| FootSeries {
             body: sim.contact.feet()[f].frame_name.clone(),
@@ -173,7 +173,7 @@ pub fn track(
     let mut result = TrackingResult {
         model_name: model.name().to_string(),
         coordinate_names: model.dof_names().to_vec(),
-        rotational,
+        rotational: coordinates.rotational(),
         bodies: bodies.iter().map(|(name, _, parent)| (name.clone(), *parent)).collect(),
         body_mass: model.total_mass(),
         time: measurement.time.clone(),
@@ -260,32 +260,13 @@ pub fn analysed_range(motion: &Table, grf: &Table, range: Option<(f64, f64)>, se
     Ok((a0, a1, (a0 - settle).max(c0)))
 }
 
-/// The filtered measured coordinates as smoothing splines (radians), in the model's dof order,
-/// and which are rotational.
-fn coordinate_splines(
-    osim: &OsimModel,
-    motion: &Table,
-    lowpass_hz: Option<f64>,
-) -> Result<(Vec<SmoothingSpline>, Vec<bool>), ControlError> {
-    let model = &osim.model;
-    if model.nq() != model.nv() {
+/// The filtered measured coordinates (OpenSim's ID processing), in the model's dof order: one
+/// set for the measured feet, the joint reference and the inverse dynamics.
+fn coordinate_splines(osim: &OsimModel, motion: &Table, lowpass_hz: Option<f64>) -> Result<CoordinateSplines, ControlError> {
+    if osim.model.nq() != osim.model.nv() {
         return Err(bad("the model has ball or free joints; OpenSim coordinates cannot be mapped to q".into()));
     }
-    let mut columns = Vec::new();
-    let mut rotational = Vec::new();
-    for name in model.dof_names() {
-        let info = osim.coordinate(name).ok_or_else(|| bad(format!("dof {name} is not a coordinate of the model")))?;
-        let col = motion.column(name).map_err(|_| {
-            bad(format!("the motion '{}' has no column for coordinate {name} (the model's coordinates must all be in it)", motion.name()))
-        })?;
-        let rot = info.motion == MotionType::Rotational;
-        let s = if motion.in_degrees() && rot { std::f64::consts::PI / 180.0 } else { 1.0 };
-        columns.push(col.iter().map(|x| x * s).collect::<Vec<f64>>());
-        rotational.push(rot);
-    }
-    let refs: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
-    let splines = OpenSimIdProcessing::new(motion.time(), lowpass_hz)?.splines(&refs)?;
-    Ok((splines, rotational))
+    Ok(CoordinateSplines::new(osim, motion, lowpass_hz)?)
 }
 
 /// The GRF columns of each contact foot, renamed `f{k}_ground_force_v*`, `f{k}_ground_force_p*`,

@@ -7,8 +7,7 @@
 
 use crate::error::IoError;
 use crate::external_loads::{ExternalLoads, ForceColumns};
-use crate::filter::spline::SmoothingSpline;
-use crate::filter::{opensim::OpenSimIdProcessing, FilterError};
+use crate::coordinate_splines::CoordinateSplines;
 use crate::osim::{MotionType, OsimModel};
 use crate::table::Table;
 use osc_core::spatial::{Force, Se3, Vector3};
@@ -56,34 +55,31 @@ pub fn inverse_dynamics(
     loads: Option<&AppliedLoads>,
     settings: &InverseDynamicsSettings,
 ) -> Result<Table, IoError> {
-    let model = &osim.model;
-    let origin = if motion.name().is_empty() { "<motion>".to_string() } else { motion.name().to_string() };
-    let filter_err = |what: &str, e: FilterError| IoError::Processing { what: what.to_string(), message: e.to_string() };
+    let coordinates = CoordinateSplines::new(osim, motion, settings.lowpass_hz)?;
+    inverse_dynamics_of(osim, &coordinates, loads, settings.time_range)
+}
 
-    // Coordinates by name; rotational ones from degrees if the file is in degrees.
-    let mut columns = Vec::with_capacity(model.nv());
-    for name in model.dof_names() {
-        let info = osim.coordinate(name).ok_or_else(|| IoError::NotACoordinate { path: origin.clone(), name: name.clone() })?;
-        let col = motion.column(name).map_err(|_| IoError::MissingCoordinate {
-            path: origin.clone(),
-            coordinate: name.clone(),
-            model: model.name().to_string(),
-        })?;
-        let scale = if motion.in_degrees() && info.motion == MotionType::Rotational { std::f64::consts::PI / 180.0 } else { 1.0 };
-        columns.push((col.iter().map(|x| x * scale).collect::<Vec<f64>>(), info.motion));
-    }
-    let processing = OpenSimIdProcessing::new(motion.time(), settings.lowpass_hz).map_err(|e| filter_err("coordinates", e))?;
-    let refs: Vec<&[f64]> = columns.iter().map(|(x, _)| x.as_slice()).collect();
-    let splines: Vec<SmoothingSpline> = processing.splines(&refs).map_err(|e| filter_err("coordinates", e))?;
-    let (first, last) = (motion.time()[0], motion.time()[motion.nrows() - 1]);
-    let (t0, t1) = settings.time_range.unwrap_or((first, last));
+/// [`inverse_dynamics`] of coordinates already filtered (for a caller that needs them too),
+/// reported over `time_range` (`None`: the whole motion).
+pub fn inverse_dynamics_of(
+    osim: &OsimModel,
+    coordinates: &CoordinateSplines,
+    loads: Option<&AppliedLoads>,
+    time_range: Option<(f64, f64)>,
+) -> Result<Table, IoError> {
+    let model = &osim.model;
+    let origin = &coordinates.origin;
+    let splines = &coordinates.splines;
+    let input = coordinates.processing.input_time();
+    let (first, last) = (input[0], input[input.len() - 1]);
+    let (t0, t1) = time_range.unwrap_or((first, last));
     if !(t0 <= t1 && t0 <= last && t1 >= first) {
         return Err(IoError::Processing {
             what: "time range".into(),
             message: format!("[{t0}, {t1}] s does not overlap the motion's [{first}, {last}] s"),
         });
     }
-    let times = processing.report_times(t0, t1);
+    let times = coordinates.processing.report_times(t0, t1);
     if times.is_empty() {
         return Err(IoError::Processing { what: "time range".into(), message: format!("no sample of the motion in [{t0}, {t1}] s") });
     }
@@ -101,9 +97,7 @@ pub fn inverse_dynamics(
     let model_err = |e: osc_core::Error| IoError::Model { path: origin.clone(), source: e };
     for &t in &times {
         for (k, s) in splines.iter().enumerate() {
-            q[k] = s.eval(t, 0);
-            v[k] = s.eval(t, 1);
-            a[k] = s.eval(t, 2);
+            [q[k], v[k], a[k]] = s.derivatives::<3>(t);
         }
         fext.iter_mut().for_each(|f| *f = Force::zero());
         if !load_splines.is_empty() {
@@ -120,8 +114,8 @@ pub fn inverse_dynamics(
     let labels = model
         .dof_names()
         .iter()
-        .zip(&columns)
-        .map(|(n, (_, m))| format!("{n}_{}", if *m == MotionType::Rotational { "moment" } else { "force" }))
+        .zip(&coordinates.motion)
+        .map(|(n, m)| format!("{n}_{}", if *m == MotionType::Rotational { "moment" } else { "force" }))
         .collect();
     let mut table = Table::new("Inverse Dynamics Generalized Forces", times, labels, out)
         .map_err(|source| IoError::Table { path: origin.clone(), source })?;

@@ -4,6 +4,7 @@
 //! time-series tables, ground-reaction and ExternalLoads files; signal filtering; the built-in
 //! human lower-body model.
 
+pub mod coordinate_splines;
 pub mod error;
 pub mod external_loads;
 pub mod filter;

@@ -68,25 +68,23 @@ pub fn differentiate_weighted(time: &[f64], poses: &[Se3], cutoff_hz: Option<f64
             cols[3 + j][k] = phi[j];
         }
     }
-    let splines: Vec<SmoothingSpline> =
-        cols.iter().map(|c| SmoothingSpline::fit_weighted(time, c, w, 5, smoothing)).collect::<std::result::Result<_, _>>()?;
-    let at = |t: f64, d: usize| -> (Vector3<f64>, Vector3<f64>) {
-        (
-            Vector3::new(splines[0].eval(t, d), splines[1].eval(t, d), splines[2].eval(t, d)),
-            Vector3::new(splines[3].eval(t, d), splines[4].eval(t, d), splines[5].eval(t, d)),
-        )
+    let refs: Vec<&[f64]> = cols.iter().map(|c| c.as_slice()).collect();
+    let splines = SmoothingSpline::fit_weighted_many(time, &refs, w, 5, smoothing)?;
+    // Value, rate and acceleration of the position and of the rotation vector at `t`.
+    let at = |t: f64| -> [(Vector3<f64>, Vector3<f64>); 3] {
+        let s: Vec<[f64; 3]> = splines.iter().map(|s| s.derivatives::<3>(t)).collect();
+        std::array::from_fn(|d| (Vector3::new(s[0][d], s[1][d], s[2][d]), Vector3::new(s[3][d], s[4][d], s[5][d])))
     };
+    let phi_at = |t: f64| Vector3::new(splines[3].eval(t, 0), splines[4].eval(t, 0), splines[5].eval(t, 0));
     let mut out = Vec::with_capacity(n);
     let span = time[n - 1] - time[0];
     for &t in time {
-        let (p, phi) = at(t, 0);
-        let (v, dphi) = at(t, 1);
-        let (a, ddphi) = at(t, 2);
+        let [(p, phi), (v, dphi), (a, ddphi)] = at(t);
         let jl = left_jacobian(&phi);
         // d/dt J_l along the spline, by a central difference.
         let h = 1e-6 * span.max(1e-3);
-        let (_, phi_p) = at(t + h, 0);
-        let (_, phi_m) = at(t - h, 0);
+        let phi_p = phi_at(t + h);
+        let phi_m = phi_at(t - h);
         let djl = (left_jacobian(&phi_p) - left_jacobian(&phi_m)) / (2.0 * h);
         out.push(FootMotion {
             pose: Se3 { rot: exp3(&phi) * r_ref, trans: p },

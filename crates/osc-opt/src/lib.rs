@@ -100,7 +100,7 @@ pub mod solver;
 
 pub use differentiate::{differentiate, differentiate_weighted, left_jacobian, FootMotion};
 pub use error::{OptError, Result};
-pub use measurement::{opensim_contact, opensim_contact_levelled, opensim_measurement, OpenSimFoot};
+pub use measurement::{measurement_of, opensim_contact, opensim_contact_levelled, opensim_measurement, OpenSimFoot};
 pub use settings::{QpSolver, Settings, SettingsBuilder};
 pub use solver::{
     pose_difference, pose_step, twist_between, FootSample, FootTrajectorySolver, MeasuredFoot, Measurement,

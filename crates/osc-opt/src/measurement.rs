@@ -9,8 +9,9 @@ use crate::solver::{MeasuredFoot, Measurement};
 use osc_contact::{ContactModel, FootId, FootSpec, Ground, PointSpec, RigidFoot, SoleLayout};
 use osc_core::spatial::{Force, Se3, Vector3};
 use osc_core::{forward_kinematics, get_frame_placement, Data, Model};
-use osc_io::filter::{OpenSimIdProcessing, SmoothingSpline};
-use osc_io::osim::{MotionType, OsimModel};
+use osc_io::coordinate_splines::CoordinateSplines;
+use osc_io::filter::SmoothingSpline;
+use osc_io::osim::OsimModel;
 use osc_io::table::Table;
 
 /// One foot's columns in an OpenSim GRF table: `{prefix}ground_force_v{x,y,z}` (N),
@@ -110,25 +111,31 @@ pub fn opensim_measurement(
     ik: &Table,
     grf: &Table,
     feet: &[OpenSimFoot],
-    (t0, t1): (f64, f64),
+    range: (f64, f64),
     settings: &Settings,
     cutoff_hz: Option<f64>,
 ) -> Result<Measurement> {
-    let model = &osim.model;
+    let coordinates = CoordinateSplines::new(osim, ik, cutoff_hz).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+    measurement_of(&osim.model, &coordinates.splines, grf, feet, range, settings)
+}
+
+/// [`opensim_measurement`] of coordinates already filtered (`coordinates`: one spline per dof of
+/// `model`, in q order, radians), for a caller that needs them too.
+pub fn measurement_of(
+    model: &Model,
+    coordinates: &[SmoothingSpline],
+    grf: &Table,
+    feet: &[OpenSimFoot],
+    (t0, t1): (f64, f64),
+    settings: &Settings,
+) -> Result<Measurement> {
     let bad = |m: String| OptError::BadMeasurement(m);
-    let mut columns = Vec::new();
-    for name in model.dof_names() {
-        let info = osim.coordinate(name).ok_or_else(|| bad(format!("{name} is not a coordinate")))?;
-        let col = ik.column(name).map_err(|e| bad(e.to_string()))?;
-        let s =
-            if ik.in_degrees() && info.motion == MotionType::Rotational { std::f64::consts::PI / 180.0 } else { 1.0 };
-        columns.push(col.iter().map(|x| x * s).collect::<Vec<f64>>());
-    }
     if model.nq() != model.nv() {
         return Err(bad("the model has non-scalar joints; OpenSim coordinates cannot be mapped to q".into()));
     }
-    let refs: Vec<&[f64]> = columns.iter().map(|c| c.as_slice()).collect();
-    let splines: Vec<SmoothingSpline> = OpenSimIdProcessing::new(ik.time(), cutoff_hz)?.splines(&refs)?;
+    if coordinates.len() != model.nq() {
+        return Err(bad(format!("{} coordinate splines for {} dofs", coordinates.len(), model.nq())));
+    }
     if t1 <= t0 || t1.is_nan() || t0.is_nan() {
         return Err(bad(format!("empty time range [{t0}, {t1}]")));
     }
@@ -157,7 +164,7 @@ pub fn opensim_measurement(
     let mut data = Data::new(model);
     let mut q = vec![0.0; model.nq()];
     for &t in &time {
-        for (k, s) in splines.iter().enumerate() {
+        for (k, s) in coordinates.iter().enumerate() {
             q[k] = s.eval(t, 0);
         }
         forward_kinematics(model, &mut data, &q).map_err(|e| bad(e.to_string()))?;

@@ -41,7 +41,7 @@
 //! here).
 
 use super::butterworth::{opensim_lowpass_iir, opensim_pad};
-use super::spline::{Smoothing, SmoothingSpline};
+use super::spline::SmoothingSpline;
 use super::{check_cutoff, check_finite, check_increasing, check_same_len, FilterError};
 
 /// OpenSim's spline degree for coordinates in the ID tool (`GCVSplineSet(5, …)`).
@@ -119,6 +119,11 @@ impl OpenSimIdProcessing {
         Ok(Self { input_time: time.to_vec(), cutoff_hz, pad, padded_time, dt, resampled, time: grid })
     }
 
+    /// The input time column.
+    pub fn input_time(&self) -> &[f64] {
+        &self.input_time
+    }
+
     /// Samples padded at each end.
     pub fn pad(&self) -> usize {
         self.pad
@@ -147,32 +152,42 @@ impl OpenSimIdProcessing {
     /// The filtered samples of `x` on [`time`](Self::time) (before the final spline):
     /// pad → (resample) → LowpassIIR. Without a cutoff, `x` itself.
     pub fn filtered(&self, x: &[f64]) -> Result<Vec<f64>, FilterError> {
-        check_same_len("time and x", &self.input_time, x)?;
-        check_finite("x", x)?;
+        Ok(self.filtered_many(&[x])?.remove(0))
+    }
+
+    /// [`filtered`](Self::filtered) for several columns (one band elimination for all the
+    /// resampling splines).
+    fn filtered_many(&self, columns: &[&[f64]]) -> Result<Vec<Vec<f64>>, FilterError> {
+        for x in columns {
+            check_same_len("time and x", &self.input_time, x)?;
+            check_finite("x", x)?;
+        }
         let Some(fc) = self.cutoff_hz else {
-            return Ok(x.to_vec());
+            return Ok(columns.iter().map(|x| x.to_vec()).collect());
         };
-        let xp = opensim_pad(x, self.pad)?;
-        let xr = if self.resampled {
-            SmoothingSpline::fit(&self.padded_time, &xp, OPENSIM_SPLINE_DEGREE, Smoothing::Interpolate)?
-                .eval_many(&self.time, 0)
+        let padded: Vec<Vec<f64>> = columns.iter().map(|x| opensim_pad(x, self.pad)).collect::<Result<_, _>>()?;
+        let resampled = if self.resampled {
+            let refs: Vec<&[f64]> = padded.iter().map(|x| x.as_slice()).collect();
+            SmoothingSpline::interpolate_many(&self.padded_time, &refs, OPENSIM_SPLINE_DEGREE)?
+                .iter()
+                .map(|s| s.eval_many(&self.time, 0))
+                .collect()
         } else {
-            xp
+            padded
         };
-        opensim_lowpass_iir(self.dt, fc, &xr)
+        resampled.iter().map(|x| opensim_lowpass_iir(self.dt, fc, x)).collect()
     }
 
     /// The coordinate function OpenSim's ID differentiates: the natural quintic interpolating
     /// spline through [`filtered`](Self::filtered) on [`time`](Self::time). Evaluate with
     /// derivative order 0, 1, 2 for q, q̇, q̈.
     pub fn spline(&self, x: &[f64]) -> Result<SmoothingSpline, FilterError> {
-        let xf = self.filtered(x)?;
-        SmoothingSpline::fit(&self.time, &xf, OPENSIM_SPLINE_DEGREE, Smoothing::Interpolate)
+        Ok(self.splines(&[x])?.remove(0))
     }
 
     /// [`spline`](Self::spline) for several columns at once (one band elimination for all).
     pub fn splines(&self, columns: &[&[f64]]) -> Result<Vec<SmoothingSpline>, FilterError> {
-        let filtered: Vec<Vec<f64>> = columns.iter().map(|x| self.filtered(x)).collect::<Result<_, _>>()?;
+        let filtered = self.filtered_many(columns)?;
         let refs: Vec<&[f64]> = filtered.iter().map(|v| v.as_slice()).collect();
         SmoothingSpline::interpolate_many(&self.time, &refs, OPENSIM_SPLINE_DEGREE)
     }

@@ -69,7 +69,7 @@
 
 #![allow(clippy::needless_range_loop)] // index-based numeric kernels read closer to the equations
 
-use super::banded::{Band, SymBand};
+use super::banded::{Band, Ldl, SymBand};
 use super::{check_finite, check_increasing, check_same_len, FilterError};
 
 /// How the smoothing parameter p is chosen.
@@ -151,16 +151,34 @@ impl SmoothingSpline {
         degree: usize,
         smoothing: Smoothing,
     ) -> Result<Self, FilterError> {
+        Ok(Self::fit_weighted_many(x, &[y], w, degree, smoothing)?.remove(0))
+    }
+
+    /// [`fit_weighted`](Self::fit_weighted) of several columns on the same knots and weights,
+    /// each as if fitted alone: what depends on the knots and weights only (the interpolation's
+    /// band elimination; with a fixed p, the smoothing system's factorisation and its residual
+    /// degrees of freedom) is computed once for all of them.
+    pub fn fit_weighted_many(
+        x: &[f64],
+        columns: &[&[f64]],
+        w: Option<&[f64]>,
+        degree: usize,
+        smoothing: Smoothing,
+    ) -> Result<Vec<Self>, FilterError> {
         if !(degree % 2 == 1 && degree <= 7) {
             return Err(FilterError::BadSplineDegree { degree });
         }
         let m = degree.div_ceil(2);
-        check_same_len("knots and values", x, y)?;
+        for y in columns {
+            check_same_len("knots and values", x, y)?;
+        }
         if x.len() < 2 * m {
             return Err(FilterError::TooFewSamples { what: "spline knots", needed: 2 * m, got: x.len() });
         }
         check_finite("knots", x)?;
-        check_finite("values", y)?;
+        for y in columns {
+            check_finite("values", y)?;
+        }
         check_increasing("knots", x)?;
         let weights: Vec<f64> = match w {
             Some(w) => {
@@ -172,8 +190,9 @@ impl SmoothingSpline {
             }
             None => vec![1.0; x.len()],
         };
-        let (values, info) = match smoothing {
-            Smoothing::Interpolate => (y.to_vec(), FitInfo::interpolating()),
+        let interpolated = || columns.iter().map(|y| (y.to_vec(), FitInfo::interpolating())).collect::<Vec<_>>();
+        let fitted: Vec<(Vec<f64>, FitInfo)> = match smoothing {
+            Smoothing::Interpolate => interpolated(),
             Smoothing::Parameter(p) => {
                 if !(p.is_finite() && p >= 0.0) {
                     return Err(FilterError::BadParameter {
@@ -183,16 +202,21 @@ impl SmoothingSpline {
                     });
                 }
                 if p == 0.0 {
-                    (y.to_vec(), FitInfo::interpolating())
+                    interpolated()
                 } else {
                     let pen = Penalty::new(m, x, &weights);
-                    let lambda = p * pen.m_fact2;
-                    let e = pen.evaluate(y, lambda)?;
-                    let info = e.info(p, x.len(), 1);
-                    (e.s, info)
+                    let system = pen.factor(p * pen.m_fact2)?;
+                    columns
+                        .iter()
+                        .map(|y| {
+                            let e = pen.smooth(&system, y);
+                            let info = e.info(p, x.len(), 1);
+                            (e.s, info)
+                        })
+                        .collect()
                 }
             }
-            Smoothing::Gcv => search(m, x, y, &weights, Criterion::Gcv)?,
+            Smoothing::Gcv => columns.iter().map(|y| search(m, x, y, &weights, Criterion::Gcv)).collect::<Result<_, _>>()?,
             Smoothing::ErrorVariance(v) => {
                 if !(v.is_finite() && v >= 0.0) {
                     return Err(FilterError::BadParameter {
@@ -202,14 +226,19 @@ impl SmoothingSpline {
                     });
                 }
                 if v == 0.0 {
-                    (y.to_vec(), FitInfo::interpolating())
+                    interpolated()
                 } else {
-                    search(m, x, y, &weights, Criterion::Variance(v))?
+                    columns.iter().map(|y| search(m, x, y, &weights, Criterion::Variance(v))).collect::<Result<_, _>>()?
                 }
             }
         };
-        let (coef, left, right) = natural_interpolant(m, x, &values)?;
-        Ok(Self { m, x: x.to_vec(), values, coef, left, right, info })
+        let values: Vec<&[f64]> = fitted.iter().map(|(v, _)| v.as_slice()).collect();
+        let interpolants = natural_interpolants(m, x, &values)?;
+        Ok(fitted
+            .into_iter()
+            .zip(interpolants)
+            .map(|((values, info), (coef, left, right))| Self { m, x: x.to_vec(), values, coef, left, right, info })
+            .collect())
     }
 
     /// The natural interpolating spline of `degree` through `(x, y)`.
@@ -220,21 +249,7 @@ impl SmoothingSpline {
     /// The natural interpolating splines of `degree` through several columns on the same knots
     /// `x` (the band system is eliminated once for all of them).
     pub fn interpolate_many(x: &[f64], columns: &[&[f64]], degree: usize) -> Result<Vec<Self>, FilterError> {
-        if columns.is_empty() {
-            return Ok(Vec::new());
-        }
-        // Validates knots, degree and the first column as `fit` does.
-        let first = Self::fit(x, columns[0], degree, Smoothing::Interpolate)?;
-        let m = first.m;
-        for c in &columns[1..] {
-            check_same_len("y", x, c)?;
-            check_finite("y", c)?;
-        }
-        let mut out = vec![first];
-        for (c, (coef, left, right)) in columns[1..].iter().zip(natural_interpolants(m, x, &columns[1..])?) {
-            out.push(Self { m, x: x.to_vec(), values: c.to_vec(), coef, left, right, info: FitInfo::interpolating() });
-        }
-        Ok(out)
+        Self::fit_weighted_many(x, columns, None, degree, Smoothing::Interpolate)
     }
 
     /// Natural cubic spline (degree 3).
@@ -269,27 +284,35 @@ impl SmoothingSpline {
     /// knot the right-hand limit is used (all derivatives below the degree are continuous).
     /// NaN `t` gives NaN.
     pub fn eval(&self, t: f64, d: usize) -> f64 {
-        let m2 = 2 * self.m;
-        if t.is_nan() {
-            return f64::NAN;
+        match self.interval(t) {
+            Some(i) => self.eval_in(i, t, d),
+            None => self.eval_outside(t, d),
         }
+    }
+
+    /// The derivatives 0..K at `t` (as [`eval`](Self::eval) of each), locating `t` once.
+    pub fn derivatives<const K: usize>(&self, t: f64) -> [f64; K] {
+        match self.interval(t) {
+            Some(i) => std::array::from_fn(|d| self.eval_in(i, t, d)),
+            None => std::array::from_fn(|d| self.eval_outside(t, d)),
+        }
+    }
+
+    /// The knot interval holding `t`; `None` outside [x₁, xₙ] or for NaN.
+    fn interval(&self, t: f64) -> Option<usize> {
+        let n = self.x.len();
+        if !(t >= self.x[0] && t <= self.x[n - 1]) {
+            return None;
+        }
+        Some(self.x.partition_point(|&xi| xi <= t).saturating_sub(1).min(n - 2))
+    }
+
+    /// The `d`-th derivative at `t` in interval `i`.
+    fn eval_in(&self, i: usize, t: f64, d: usize) -> f64 {
+        let m2 = 2 * self.m;
         if d >= m2 {
             return 0.0;
         }
-        let n = self.x.len();
-        let (x0, xn) = (self.x[0], self.x[n - 1]);
-        if t < x0 || t > xn {
-            let (ends, xe) = if t < x0 { (&self.left, x0) } else { (&self.right, xn) };
-            // Natural extension: Σ_{k=d}^{m−1} s⁽ᵏ⁾(xe) (t−xe)^{k−d}/(k−d)!
-            let dt = t - xe;
-            let mut v = 0.0;
-            for k in (d..self.m).rev() {
-                v = v * dt / ((k - d + 1) as f64) + ends[k];
-            }
-            // The loop above computes Σ ends[k]·dt^{k−d}/(k−d)! by nested multiplication.
-            return if d < self.m { v } else { 0.0 };
-        }
-        let i = self.x.partition_point(|&xi| xi <= t).saturating_sub(1).min(n - 2);
         let h = self.x[i + 1] - self.x[i];
         let u = (t - self.x[i]) / h;
         let c = &self.coef[i * m2..(i + 1) * m2];
@@ -299,6 +322,27 @@ impl SmoothingSpline {
             v = v * u + c[k] * falling(k, d);
         }
         v / h.powi(d as i32)
+    }
+
+    /// The `d`-th derivative at `t` outside the knots (or NaN `t`).
+    fn eval_outside(&self, t: f64, d: usize) -> f64 {
+        if t.is_nan() {
+            return f64::NAN;
+        }
+        if d >= 2 * self.m {
+            return 0.0;
+        }
+        let n = self.x.len();
+        let (x0, xn) = (self.x[0], self.x[n - 1]);
+        let (ends, xe) = if t < x0 { (&self.left, x0) } else { (&self.right, xn) };
+        // Natural extension: Σ_{k=d}^{m−1} s⁽ᵏ⁾(xe) (t−xe)^{k−d}/(k−d)!
+        let dt = t - xe;
+        let mut v = 0.0;
+        for k in (d..self.m).rev() {
+            v = v * dt / ((k - d + 1) as f64) + ends[k];
+        }
+        // The loop above computes Σ ends[k]·dt^{k−d}/(k−d)! by nested multiplication.
+        if d < self.m { v } else { 0.0 }
     }
 
     /// [`eval`](Self::eval) at every `t`, into `out` (same length).
@@ -460,21 +504,16 @@ impl Penalty {
 
     /// Solve the smoothing system at λ = p·(m!)².
     fn evaluate(&self, y: &[f64], lambda: f64) -> Result<Eval, FilterError> {
+        Ok(self.smooth(&self.factor(lambda)?, y))
+    }
+
+    /// The smoothing system at λ factored, with its residual degrees of freedom (neither depends
+    /// on the data).
+    fn factor(&self, lambda: f64) -> Result<System, FilterError> {
         let m = self.m;
-        let n = y.len();
-        let nd = n - m;
+        let nd = self.g.n;
         let a = self.g.add_scaled(lambda, &self.p);
         let ldl = a.ldl("smoothing spline (G + λ·D·W⁻¹·Dᵀ)")?;
-        let mut u: Vec<f64> = (0..nd).map(|j| (0..=m).map(|l| self.d[j * (m + 1) + l] * y[j + l]).sum()).collect();
-        ldl.solve(&mut u);
-        let mut s = y.to_vec();
-        for j in 0..nd {
-            for l in 0..=m {
-                let i = j + l;
-                s[i] -= lambda * self.winv[i] * self.d[j * (m + 1) + l] * u[j];
-            }
-        }
-        let rss: f64 = (0..n).map(|i| self.w[i] * (y[i] - s[i]).powi(2)).sum();
         let sigma = ldl.inverse_band();
         let mut tr = 0.0;
         for j in 0..nd {
@@ -484,8 +523,34 @@ impl Penalty {
             }
         }
         tr *= lambda;
-        Ok(Eval { s, rss, tr })
+        Ok(System { ldl, lambda, tr })
     }
+
+    /// The smoothed values of `y` and their fit statistics.
+    fn smooth(&self, system: &System, y: &[f64]) -> Eval {
+        let m = self.m;
+        let n = y.len();
+        let nd = n - m;
+        let lambda = system.lambda;
+        let mut u: Vec<f64> = (0..nd).map(|j| (0..=m).map(|l| self.d[j * (m + 1) + l] * y[j + l]).sum()).collect();
+        system.ldl.solve(&mut u);
+        let mut s = y.to_vec();
+        for j in 0..nd {
+            for l in 0..=m {
+                let i = j + l;
+                s[i] -= lambda * self.winv[i] * self.d[j * (m + 1) + l] * u[j];
+            }
+        }
+        let rss: f64 = (0..n).map(|i| self.w[i] * (y[i] - s[i]).powi(2)).sum();
+        Eval { s, rss, tr: system.tr }
+    }
+}
+
+/// [`Penalty::factor`]'s result.
+struct System {
+    ldl: Ldl,
+    lambda: f64,
+    tr: f64,
 }
 
 struct Eval {
@@ -632,22 +697,15 @@ fn hermite(m: usize) -> Result<Hermite, FilterError> {
     Ok(Hermite { c, e0, e1 })
 }
 
-/// Coefficients of the natural interpolating spline of half order m through (x, s), plus the
-/// derivatives 0..m−1 at both ends.
-#[allow(clippy::type_complexity)]
 /// The largest half-order m of a supported spline (degree 2m − 1 = 7).
 const MAX_HALF_ORDER: usize = 4;
 
 /// Piecewise coefficients and end derivatives of one natural interpolant.
 type Interpolant = (Vec<f64>, Vec<f64>, Vec<f64>);
 
-fn natural_interpolant(m: usize, x: &[f64], s: &[f64]) -> Result<Interpolant, FilterError> {
-    let mut out = natural_interpolants(m, x, &[s])?;
-    Ok(out.remove(0))
-}
-
-/// The natural interpolants of several columns on the same knots: the band system depends on
-/// the knots only, so it is assembled and eliminated once for all columns.
+/// Coefficients of the natural interpolating splines of half order m through (x, s) for several
+/// columns s on the same knots, plus the derivatives 0..m−1 at both ends: the band system
+/// depends on the knots only, so it is assembled and eliminated once for all columns.
 fn natural_interpolants(m: usize, x: &[f64], columns: &[&[f64]]) -> Result<Vec<Interpolant>, FilterError> {
     let n = x.len();
     let m2 = 2 * m;

@@ -1,0 +1,56 @@
+//! A motion's coordinates as OpenSim's InverseDynamicsTool differentiates them (pad, low-pass,
+//! quintic spline: [`OpenSimIdProcessing`]), in the model's dof order. Built once per motion and
+//! cutoff and shared by everything that reads the filtered coordinates (the inverse dynamics, the
+//! tracker's measured feet and its joint reference), which would otherwise filter the same
+//! columns again.
+
+use crate::error::IoError;
+use crate::filter::{opensim::OpenSimIdProcessing, SmoothingSpline};
+use crate::osim::{MotionType, OsimModel};
+use crate::table::Table;
+
+/// The filtered coordinates of one motion.
+#[derive(Clone, Debug)]
+pub struct CoordinateSplines {
+    /// The motion's name (or `<motion>`), for error messages.
+    pub origin: String,
+    /// The processing grid: the splines' knots and the times the ID tool reports at.
+    pub processing: OpenSimIdProcessing,
+    /// One per dof of the model, in q order; radians for rotational coordinates.
+    pub splines: Vec<SmoothingSpline>,
+    /// Each dof's motion type.
+    pub motion: Vec<MotionType>,
+}
+
+impl CoordinateSplines {
+    /// The columns of `motion` named by the model's dofs (degrees converted to radians for
+    /// rotational coordinates if the table says it is in degrees), processed with `lowpass_hz`
+    /// (`None`: OpenSim's −1, no padding and no filtering).
+    pub fn new(osim: &OsimModel, motion: &Table, lowpass_hz: Option<f64>) -> Result<Self, IoError> {
+        let model = &osim.model;
+        let origin = if motion.name().is_empty() { "<motion>".to_string() } else { motion.name().to_string() };
+        let filter_err = |e: crate::filter::FilterError| IoError::Processing { what: "coordinates".into(), message: e.to_string() };
+        let mut columns = Vec::with_capacity(model.nv());
+        let mut kinds = Vec::with_capacity(model.nv());
+        for name in model.dof_names() {
+            let info = osim.coordinate(name).ok_or_else(|| IoError::NotACoordinate { path: origin.clone(), name: name.clone() })?;
+            let col = motion.column(name).map_err(|_| IoError::MissingCoordinate {
+                path: origin.clone(),
+                coordinate: name.clone(),
+                model: model.name().to_string(),
+            })?;
+            let scale = if motion.in_degrees() && info.motion == MotionType::Rotational { std::f64::consts::PI / 180.0 } else { 1.0 };
+            columns.push(col.iter().map(|x| x * scale).collect::<Vec<f64>>());
+            kinds.push(info.motion);
+        }
+        let processing = OpenSimIdProcessing::new(motion.time(), lowpass_hz).map_err(filter_err)?;
+        let refs: Vec<&[f64]> = columns.iter().map(|x| x.as_slice()).collect();
+        let splines = processing.splines(&refs).map_err(filter_err)?;
+        Ok(Self { origin, processing, splines, motion: kinds })
+    }
+
+    /// Per dof, whether it is rotational.
+    pub fn rotational(&self) -> Vec<bool> {
+        self.motion.iter().map(|m| *m == MotionType::Rotational).collect()
+    }
+}
