@@ -168,35 +168,30 @@ impl RigidFoot {
         about: WrenchPoint,
         out: &mut FootEvaluation,
     ) -> Result<()> {
-        self.check_state(contact, state)?;
-        self.check_eval(out)?;
-        let finite =
-            pose.rot.iter().chain(pose.trans.iter()).chain(twist.lin.iter()).chain(twist.ang.iter()).all(|x| x.is_finite());
-        if !finite {
-            return Err(ContactError::NonFinitePose(self.name.clone()));
-        }
+        self.evaluate_wrench(contact, pose, twist, state, about, out)?;
+        self.evaluate_derivatives(contact, pose, twist, state, about, out)
+    }
+
+    /// [`evaluate`](Self::evaluate) without the derivatives (`d_pose`, `d_twist` keep what they
+    /// held): the wrench, its summary and the points, for evaluations whose derivatives may not
+    /// be needed (a line search's trials). They cost most of a full evaluation.
+    pub fn evaluate_wrench(&self, contact: &ContactModel, pose: &Se3, twist: &Motion, state: &ContactState, about: WrenchPoint, out: &mut FootEvaluation) -> Result<()> {
+        self.check_inputs(contact, pose, twist, state, out)?;
         let law = contact.law();
         let ground = contact.ground();
         let n = *ground.normal();
-        let nt = n.transpose();
         let (beta, gamma) = law.application_offset();
         let o = pose.trans;
         let (v, w_ang) = (twist.lin, twist.ang);
         // The twist about the world origin, for the point kinematics.
         let v_origin = Motion::new(v - w_ang.cross(&o), w_ang);
-        let id = Matrix3::identity();
-        let mut i0 = Matrix3x6::zeros();
-        i0.fixed_view_mut::<3, 3>(0, 0).copy_from(&id);
-        let wx = skew(&w_ang);
         let (mut f_sum, mut m_sum) = (Vector3::zeros(), Vector3::zeros());
-        let (mut df, mut dm) = (Matrix3x6::zeros(), Matrix3x6::zeros());
-        let (mut dfv, mut dmv) = (Matrix3x6::zeros(), Matrix3x6::zeros());
         let mut centre = Vector3::zeros();
         for (k, b) in self.local.iter().enumerate() {
             let s = pose.rot * b;
             let c = o + s;
             let (x, u, kin) = contact.point_kinematics(&c, &v_origin);
-            let (pf, jac) = law.force_jacobian(&kin, &state.points[self.first + k]);
+            let pf = law.force(&kin, &state.points[self.first + k]);
             let f = n * pf.normal + pf.tangential;
             let r = x - o;
             f_sum += f;
@@ -204,6 +199,45 @@ impl RigidFoot {
             centre += x;
             out.points[k] = PointContact { position: x, velocity: u, kinematics: kin, force: pf, force_world: f };
             debug_assert!((x - (c + n * (beta + gamma * kin.height))).norm() < 1e-12);
+        }
+        // About the requested point.
+        if let WrenchPoint::World(p) = about {
+            m_sum += (o - p).cross(&f_sum);
+        }
+        let wrench = Force::new(f_sum, m_sum);
+        let at_origin = match about {
+            WrenchPoint::FootOrigin => wrench.about_origin_from_point(&o),
+            WrenchPoint::World(p) => wrench.about_origin_from_point(&p),
+        };
+        out.wrench = wrench;
+        out.wrench_at_world_origin = at_origin;
+        centre /= self.local.len().max(1) as f64;
+        out.grf = GroundReaction::from_wrench(ground, &at_origin, contact.cop_threshold(), &centre);
+        Ok(())
+    }
+
+    /// The derivatives `d_pose`, `d_twist` of [`evaluate`](Self::evaluate), into an `out` that
+    /// [`evaluate_wrench`](Self::evaluate_wrench) filled with the same arguments (its points and
+    /// force are read back).
+    pub fn evaluate_derivatives(&self, contact: &ContactModel, pose: &Se3, twist: &Motion, state: &ContactState, about: WrenchPoint, out: &mut FootEvaluation) -> Result<()> {
+        self.check_inputs(contact, pose, twist, state, out)?;
+        let law = contact.law();
+        let n = *contact.ground().normal();
+        let nt = n.transpose();
+        let (_, gamma) = law.application_offset();
+        let o = pose.trans;
+        let id = Matrix3::identity();
+        let mut i0 = Matrix3x6::zeros();
+        i0.fixed_view_mut::<3, 3>(0, 0).copy_from(&id);
+        let wx = skew(&twist.ang);
+        let (mut df, mut dm) = (Matrix3x6::zeros(), Matrix3x6::zeros());
+        let (mut dfv, mut dmv) = (Matrix3x6::zeros(), Matrix3x6::zeros());
+        for (k, b) in self.local.iter().enumerate() {
+            let s = pose.rot * b;
+            let pc = &out.points[k];
+            let (x, f) = (pc.position, pc.force_world);
+            let (_, jac) = law.force_jacobian(&pc.kinematics, &state.points[self.first + k]);
+            let r = x - o;
 
             // Pose derivatives (3 × 6 blocks, columns [δp; δθ]).
             let mut dc = i0;
@@ -233,28 +267,27 @@ impl RigidFoot {
             dmv += skew(&r) * dfvi;
         }
         // About the requested point.
-        match about {
-            WrenchPoint::FootOrigin => {}
-            WrenchPoint::World(p) => {
-                let op = skew(&(o - p));
-                m_sum += (o - p).cross(&f_sum);
-                dm += op * df - skew(&f_sum) * i0;
-                dmv += op * dfv;
-            }
+        if let WrenchPoint::World(p) = about {
+            let op = skew(&(o - p));
+            dm += op * df - skew(&out.wrench.lin) * i0;
+            dmv += op * dfv;
         }
-        let wrench = Force::new(f_sum, m_sum);
-        let at_origin = match about {
-            WrenchPoint::FootOrigin => wrench.about_origin_from_point(&o),
-            WrenchPoint::World(p) => wrench.about_origin_from_point(&p),
-        };
-        out.wrench = wrench;
-        out.wrench_at_world_origin = at_origin;
-        centre /= self.local.len().max(1) as f64;
-        out.grf = GroundReaction::from_wrench(ground, &at_origin, contact.cop_threshold(), &centre);
         out.d_pose.fixed_view_mut::<3, 6>(0, 0).copy_from(&df);
         out.d_pose.fixed_view_mut::<3, 6>(3, 0).copy_from(&dm);
         out.d_twist.fixed_view_mut::<3, 6>(0, 0).copy_from(&dfv);
         out.d_twist.fixed_view_mut::<3, 6>(3, 0).copy_from(&dmv);
+        Ok(())
+    }
+
+    /// The state and the output fit this foot, and the pose and twist are finite.
+    fn check_inputs(&self, contact: &ContactModel, pose: &Se3, twist: &Motion, state: &ContactState, out: &FootEvaluation) -> Result<()> {
+        self.check_state(contact, state)?;
+        self.check_eval(out)?;
+        let finite =
+            pose.rot.iter().chain(pose.trans.iter()).chain(twist.lin.iter()).chain(twist.ang.iter()).all(|x| x.is_finite());
+        if !finite {
+            return Err(ContactError::NonFinitePose(self.name.clone()));
+        }
         Ok(())
     }
 }

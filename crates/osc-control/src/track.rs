@@ -233,7 +233,7 @@ fn reference_grf(
         let mut eval = FootEvaluation::new(foot);
         let mut grf = Vec::with_capacity(motion.len());
         for (k, m) in motion.iter().enumerate() {
-            foot.evaluate(contact, &m.pose, &m.velocity, &state, WrenchPoint::FootOrigin, &mut eval)?;
+            foot.evaluate_wrench(contact, &m.pose, &m.velocity, &state, WrenchPoint::FootOrigin, &mut eval)?;
             grf.push(eval.grf);
             if k + 1 < motion.len() {
                 foot.advance_state(contact, &mut state, &eval, reference.h)?;

@@ -640,9 +640,15 @@ impl FootTrajectorySolver {
         let trial = &mut self.trials[f];
         let qp = &mut self.qps[f];
         let contact = &self.contact;
+        // The wrench only: most evaluations (line-search trials that fail, the bisection, the
+        // last iterate) never need the derivatives; `derivatives` adds them where an iteration
+        // linearises at `x`.
         let evaluate = |x: &Se3, eval: &mut FootEvaluation| -> Result<Vector6<f64>> {
-            foot.evaluate(contact, x, &before.twist(x, dt), state, WrenchPoint::World(about), eval)?;
+            foot.evaluate_wrench(contact, x, &before.twist(x, dt), state, WrenchPoint::World(about), eval)?;
             Ok(target - eval.wrench.to_vector())
+        };
+        let derivatives = |x: &Se3, eval: &mut FootEvaluation| -> Result<()> {
+            Ok(foot.evaluate_derivatives(contact, x, &before.twist(x, dt), state, WrenchPoint::World(about), eval)?)
         };
         // The merit: the residual with the rows scaled as in the QP (so the Gauss–Newton step of
         // the QP is a descent direction for it).
@@ -706,6 +712,7 @@ impl FootTrajectorySolver {
             let he = h.component_mul(&e);
             let mut jac = Matrix6::zeros();
             let mut d = if stance {
+                derivatives(&x, eval)?;
                 // J δ − σ = r, rows normalised (Clarabel's equilibration is off so that updates
                 // keep the set-up's scaling meaningful).
                 let j: Matrix6<f64> = match before {
