@@ -45,12 +45,22 @@ fn correlation(a: &[f64], b: &[f64]) -> Option<f64> {
 /// The height at which one point at rest carries `load` (bisection on the law; the laws'
 /// normal force decreases with height).
 pub fn static_height(law: &ContactLaw, load: f64) -> f64 {
+    static_height_until(law, load, |_| false)
+}
+
+/// [`static_height`], stopped at the bisection's upper end `hi` as soon as `enough(hi)`: for a
+/// caller that only needs to know the height is at most some value (every later iterate, and
+/// the result, is at most `hi`).
+fn static_height_until(law: &ContactLaw, load: f64, enough: impl Fn(f64) -> bool) -> f64 {
     let force = |h: f64| {
         let k = PointKinematics { height: h, normal_velocity: 0.0, tangential_position: Vector3::zeros(), slip: Vector3::zeros() };
         law.force(&k, &PointState::default()).normal
     };
     let (mut lo, mut hi) = (-0.2, 0.2);
     for _ in 0..80 {
+        if enough(hi) {
+            return hi;
+        }
         let mid = 0.5 * (lo + hi);
         if force(mid) > load {
             lo = mid;
@@ -145,8 +155,9 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
         for k in range.clone().filter(|&k| foot.stance[k]) {
             let pts = &foot.points[k];
             let n_loaded = pts.iter().filter(|p| p.normal_force > loaded).count().max(1);
-            let need = static_height(law, foot.grf_measured[k].normal_force / n_loaded as f64);
             let lowest = pts.iter().map(|p| p.height).fold(f64::INFINITY, f64::min);
+            // Where the height cannot raise the maximum, its bisection stops early.
+            let need = static_height_until(law, foot.grf_measured[k].normal_force / n_loaded as f64, |hi| hi - lowest <= excess);
             excess = excess.max(need - lowest);
             deepest = deepest.max(-lowest);
         }
