@@ -181,7 +181,8 @@ fn default_layout_assumes_no_axis() {
 }
 
 /// A lifted pair (a rounded heel, upturned toes) sits `lift · L` above the sole plane, on either
-/// body; the other pairs stay on it; a non-finite lift is refused naming the pair.
+/// body, the other pairs on it; a lateral offset moves a pair's centre along `forward × up` on a
+/// right foot and the other way on a left one; a non-finite lift is refused naming the pair.
 #[test]
 fn lifted_pairs_sit_above_the_sole_plane() {
     let mut b = ModelBuilder::new("flat foot"); // z up (the default gravity)
@@ -194,10 +195,10 @@ fn lifted_pairs_sit_above_the_sole_plane() {
     b.add_frame("toes", toes, Se3::identity()).unwrap();
     let model = b.build().unwrap();
     let pairs = [
-        SolePair { forward: -0.1, half_width: 0.1, lift: 0.05, on_toes: false },
+        SolePair { forward: -0.1, lateral: 0.0, half_width: 0.1, lift: 0.05, on_toes: false },
         SolePair::flat(0.1, 0.12, false),
-        SolePair::flat(0.9, 0.2, false),
-        SolePair { forward: 1.4, half_width: 0.1, lift: 0.02, on_toes: true },
+        SolePair { forward: 0.9, lateral: 0.1, half_width: 0.2, lift: 0.0, on_toes: false },
+        SolePair { forward: 1.4, lateral: 0.0, half_width: 0.1, lift: 0.02, on_toes: true },
     ];
     let layout = SoleLayout::default().with_sole_depth(0.05).with_pairs(pairs);
     let contact = ContactModel::builder().foot(FootSpec::default_layout("f", "heel", "toes").layout(layout)).build(&model).unwrap();
@@ -208,9 +209,15 @@ fn lifted_pairs_sit_above_the_sole_plane() {
         let pair = pairs[k / 2];
         let side = if k % 2 == 0 { -1.0 } else { 1.0 };
         // lateral = forward × up = x × z = −y.
-        let expect = Vector3::new(pair.forward * 0.2, -side * pair.half_width * 0.2, pair.lift * 0.2 - 0.05);
+        let expect = Vector3::new(pair.forward * 0.2, -(pair.lateral + side * pair.half_width) * 0.2, pair.lift * 0.2 - 0.05);
         assert!((x - expect).norm() < 1e-12, "point {k}: {x:?} vs {expect:?}");
         assert_eq!(p.frame, if pair.on_toes { "toes" } else { "heel" });
+    }
+    let left = ContactModel::builder().foot(FootSpec::default_layout("f", "heel", "toes").layout(layout.left())).build(&model).unwrap();
+    for (k, (a, b)) in contact.points().iter().zip(left.points()).enumerate() {
+        let (xa, xb) = (data.o_m_i[a.joint].transform_point(&a.local), data.o_m_i[b.joint].transform_point(&b.local));
+        let shift = 2.0 * pairs[k / 2].lateral * 0.2; // the centre mirrored: y = −lateral L → +lateral L
+        assert!((xb.y - xa.y - shift).abs() < 1e-12 && (xb.x - xa.x).abs() < 1e-12, "point {k}: {xa:?} {xb:?}");
     }
     let mut bad = pairs;
     bad[3].lift = f64::NAN;

@@ -9,7 +9,7 @@
 //! penetration, swing, foot-flat convergence); the issue's thresholds are in the ignored
 //! `subject01_meets_the_issue_thresholds` (COP and sliding are out of reach of the 8-point sole,
 //! see the crate docs). For exploring, `OSC_LAW=gerritsen|hunt`, `OSC_DEPTH=<m>`,
-//! `OSC_PENALTY=<N>,<N·m>`, `OSC_RATE=<m/s>,<rad/s>|none`, `OSC_SOLE=<12 numbers>` (the sole's
+//! `OSC_PENALTY=<N>,<N·m>`, `OSC_RATE=<m/s>,<rad/s>|none`, `OSC_SOLE=<16 numbers>` (the sole's
 //! pairs, see [`sole_pairs`]) and `OSC_LEVEL=0` (default layout) change the settings, `OSC_TRACE=1` prints every sixth stance sample, `OSC_DUMP=<path>` writes
 //! every sample of the stride to `<path>.right` and `<path>.left` (time, stance, status,
 //! iterations, Clarabel calls, |force residual| N, free moment error N·m, COP error mm, position
@@ -51,12 +51,18 @@ fn cop_bound(cops: &[f64], len: f64) -> f64 {
     (0..=2000).map(|i| rms(lo - len + (hi - lo + len) * i as f64 / 2000.0)).fold(f64::INFINITY, f64::min)
 }
 
-/// `OSC_SOLE`'s pairs: 12 numbers, (forward, half width, lift) of the heel, midfoot, metatarsal
-/// and toes pairs (fractions of the heel-to-MTP length; the last pair on the toes).
+/// `OSC_SOLE`'s pairs: 16 numbers, (forward, lateral, half width, lift) of the heel, midfoot,
+/// metatarsal and toes pairs (fractions of the heel-to-MTP length; the last pair on the toes).
 fn sole_pairs(spec: &str) -> [SolePair; 4] {
-    let v: Vec<f64> = spec.split(',').map(|x| x.trim().parse().expect("OSC_SOLE: 12 numbers")).collect();
-    assert_eq!(v.len(), 12, "OSC_SOLE: 12 numbers");
-    std::array::from_fn(|k| SolePair { forward: v[3 * k], half_width: v[3 * k + 1], lift: v[3 * k + 2], on_toes: k == 3 })
+    let v: Vec<f64> = spec.split(',').map(|x| x.trim().parse().expect("OSC_SOLE: 16 numbers")).collect();
+    assert_eq!(v.len(), 16, "OSC_SOLE: 16 numbers");
+    std::array::from_fn(|k| SolePair {
+        forward: v[4 * k],
+        lateral: v[4 * k + 1],
+        half_width: v[4 * k + 2],
+        lift: v[4 * k + 3],
+        on_toes: k == 3,
+    })
 }
 
 fn run() -> Option<(Solution, Vec<Figures>)> {
@@ -312,7 +318,7 @@ fn levelled_soles_keep_the_lift_of_their_pairs() {
         ["lumbar_extension", "lumbar_bending", "lumbar_rotation"].iter().map(|c| (c.to_string(), Some(0.0))).collect();
     let osim = osc::io::osim::load_osim(dir.join("subject01_simbody.osim"), &locks).unwrap();
     let model = &osim.model;
-    let lifted = sole_pairs("-0.05,0.1,0.06, 0.1,0.12,0, 0.9,0.2,0, 1.42,0.12,0.02");
+    let lifted = sole_pairs("-0.05,0,0.1,0.06, 0.1,0,0.12,0, 0.9,0.1,0.29,0, 1.42,0,0.12,0.02");
     let flat = lifted.map(|p| SolePair { lift: 0.0, ..p });
     let ground = Ground::new(Vector3::new(0.0, -0.0075, 0.0), Vector3::y(), Vector3::zeros()).unwrap();
     let pose = |roll: f64| osc::core::spatial::Se3 {

@@ -108,10 +108,10 @@ impl ContactModelBuilder {
     }
 
     /// The two feet of an OpenSim gait model: `"right"` on `calcn_r`/`toes_r`, `"left"` on
-    /// `calcn_l`/`toes_l`, both with `layout`.
+    /// `calcn_l`/`toes_l`, both with `layout` (mirrored for the left foot, [`SoleLayout::left`]).
     pub fn opensim_feet(self, layout: SoleLayout) -> Self {
         self.foot(FootSpec::default_layout("right", "calcn_r", "toes_r").layout(layout))
-            .foot(FootSpec::default_layout("left", "calcn_l", "toes_l").layout(layout))
+            .foot(FootSpec::default_layout("left", "calcn_l", "toes_l").layout(layout.left()))
     }
 
     pub fn build(self, model: &Model) -> Result<ContactModel> {

@@ -21,12 +21,16 @@ impl PointSpec {
     }
 }
 
-/// One medial–lateral pair of sole points: `forward`, `half_width` and `lift` are fractions of
-/// the heel-to-MTP length `L` (see [`SoleLayout`]).
+/// One medial–lateral pair of sole points: `forward`, `lateral`, `half_width` and `lift` are
+/// fractions of the heel-to-MTP length `L` (see [`SoleLayout`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolePair {
     /// Distance ahead of the heel origin, as a fraction of `L`.
     pub forward: f64,
+    /// Offset of the pair's centre towards the foot's lateral side, as a fraction of `L` (the
+    /// forefoot's centre lies lateral of the calcaneus axis: subject01's markers on the first
+    /// and fifth metatarsal heads are 35 mm medial and 73 mm lateral of it).
+    pub lateral: f64,
     /// Half the distance between the two points, as a fraction of `L`.
     pub half_width: f64,
     /// Height of the pair above the sole plane, as a fraction of `L` (0 for a flat sole): points
@@ -38,9 +42,9 @@ pub struct SolePair {
 }
 
 impl SolePair {
-    /// A pair on the sole plane.
+    /// A pair centred on the heel body's forward axis, on the sole plane.
     pub const fn flat(forward: f64, half_width: f64, on_toes: bool) -> Self {
-        SolePair { forward, half_width, lift: 0.0, on_toes }
+        SolePair { forward, lateral: 0.0, half_width, lift: 0.0, on_toes }
     }
 }
 
@@ -51,7 +55,8 @@ impl SolePair {
 /// `forward = (m − (m·up) up)/L` with `L = |m − (m·up) up|`, `lateral = forward × up`. Point
 /// `k` of a pair is at
 ///
-/// `forward_k L · forward ± half_width_k L · lateral + (lift_k L − sole_depth) · up`   (heel frame),
+/// `forward_k L · forward + (s lateral_k ± half_width_k) L · lateral + (lift_k L − sole_depth) · up`
+/// (heel frame), with `s = 1` for a right foot and `−1` for a left one ([`SoleLayout::left`]),
 ///
 /// then, for pairs on the toes, expressed in the toes frame (at the neutral MTP angle). The
 /// sole plane thus lies `sole_depth` below the heel-body origin, parallel to the ground of the
@@ -80,6 +85,8 @@ pub struct SoleLayout {
     pub pairs: [SolePair; 4],
     /// Distance of the sole plane below the heel-body origin, along `up` \[m\].
     pub sole_depth: f64,
+    /// `+1` (right foot): the pairs' `lateral` offsets point along `forward × up`; `−1` (left).
+    pub lateral_sign: f64,
 }
 
 impl Default for SoleLayout {
@@ -92,6 +99,7 @@ impl Default for SoleLayout {
                 SolePair::flat(1.22, 0.15, true),
             ],
             sole_depth: 0.0,
+            lateral_sign: 1.0,
         }
     }
 }
@@ -100,6 +108,13 @@ impl SoleLayout {
     /// The default layout with another sole depth \[m\].
     pub fn with_sole_depth(mut self, sole_depth: f64) -> Self {
         self.sole_depth = sole_depth;
+        self
+    }
+
+    /// The layout for a left foot: its pairs' lateral offsets mirrored (`forward × up` points
+    /// medially on a left foot).
+    pub fn left(mut self) -> Self {
+        self.lateral_sign = -1.0;
         self
     }
 
@@ -117,10 +132,10 @@ impl SoleLayout {
             return Err(err(format!("sole depth {} and lift {} must be finite", self.sole_depth, lift)));
         }
         for (k, p) in self.pairs.iter().enumerate() {
-            if !(p.forward.is_finite() && p.half_width.is_finite() && p.half_width >= 0.0 && p.lift.is_finite()) {
+            if !(p.forward.is_finite() && p.lateral.is_finite() && p.half_width.is_finite() && p.half_width >= 0.0 && p.lift.is_finite()) {
                 return Err(err(format!(
-                    "pair {k}: forward {} and lift {} must be finite, half width {} finite and ≥ 0",
-                    p.forward, p.lift, p.half_width
+                    "pair {k}: forward {}, lateral {} and lift {} must be finite, half width {} finite and ≥ 0",
+                    p.forward, p.lateral, p.lift, p.half_width
                 )));
             }
         }
@@ -155,7 +170,8 @@ impl SoleLayout {
         let mut out = Vec::with_capacity(8);
         for p in &self.pairs {
             for side in [-1.0, 1.0] {
-                let x = fwd * (p.forward * l) + lat * (side * p.half_width * l) + up * (lift + p.lift * l - self.sole_depth);
+                let across = self.lateral_sign * p.lateral + side * p.half_width;
+                let x = fwd * (p.forward * l) + lat * (across * l) + up * (lift + p.lift * l - self.sole_depth);
                 if p.on_toes {
                     out.push(PointSpec { frame: toes.to_string(), position: t_h.transform_point(&x) });
                 } else {

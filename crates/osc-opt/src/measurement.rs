@@ -88,9 +88,9 @@ pub fn opensim_contact_levelled(
         let h_m_o = o_m_h.inverse();
         // The layout's points (sole depth 0, so a point's height along the layout's `up` is its
         // pair's lift) in the heel frame.
-        let probe = ContactModel::builder()
-            .foot(FootSpec::default_layout(name, heel, toes).layout(sole_layout(settings).with_sole_depth(0.0)))
-            .build(model)?;
+        let layout = sole_layout(settings).with_sole_depth(0.0);
+        let layout = if *name == "left" { layout.left() } else { layout };
+        let probe = ContactModel::builder().foot(FootSpec::default_layout(name, heel, toes).layout(layout)).build(model)?;
         let up0 = o_m_h.rot.transpose() * (-model.gravity() / model.gravity().norm());
         let up = x.rot.transpose() * n; // the ground normal in the heel frame at foot-flat
         let pts = probe

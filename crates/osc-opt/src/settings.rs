@@ -292,9 +292,10 @@ impl SettingsBuilder {
             return bad("sole_depth", s.sole_depth, "must be finite");
         }
         for p in &s.sole_pairs {
-            for (value, ok) in [(p.forward, p.forward.is_finite()), (p.lift, p.lift.is_finite()), (p.half_width, p.half_width.is_finite() && p.half_width >= 0.0)] {
+            let finite = [p.forward, p.lateral, p.lift].map(|x| (x, x.is_finite()));
+            for (value, ok) in finite.into_iter().chain([(p.half_width, p.half_width.is_finite() && p.half_width >= 0.0)]) {
                 if !ok {
-                    return bad("sole_pairs", value, "forward and lift must be finite, half widths finite and ≥ 0");
+                    return bad("sole_pairs", value, "forward, lateral and lift must be finite, half widths finite and ≥ 0");
                 }
             }
         }

@@ -239,12 +239,12 @@ def test_track_settings_file(capsys: pytest.CaptureFixture[str], trial: Path, tm
     """--settings passes a JSON object's keys to track; the options override them; a missing
     file, bad JSON or a non-object is a one-line error before any tracking."""
     path = tmp_path / "settings.json"
-    path.write_text('{"joint_tracking": "decoupled_root", "sample_rate": 120, "sole_pairs": [[0.1, 0.12, 0, false], [0.5, 0.15, 0, false], [0.9, 0.2, 0, false], [1.22, 0.15, 0, true]]}')
+    path.write_text('{"joint_tracking": "decoupled_root", "sample_rate": 120, "sole_pairs": [[0.1, 0, 0.12, 0, false], [0.5, 0, 0.15, 0, false], [0.9, 0, 0.2, 0, false], [1.22, 0, 0.15, 0, true]]}')
     status, _, err = run(capsys, *track_args(trial, tmp_path / "run", "--settings", path, "--sample-rate", "300"))
     assert status == 0, err
     settings = fake_track[0]["settings"]
     assert settings["joint_tracking"] == "decoupled_root" and settings["sample_rate"] == 300.0
-    assert settings["sole_pairs"][3] == [1.22, 0.15, 0, True]
+    assert settings["sole_pairs"][3] == [1.22, 0, 0.15, 0, True]
     for text, fragment in [(None, "No such file"), ("{", "not JSON (Expecting property name"), ("[1]", "expected a JSON object of track settings, got list")]:
         bad = tmp_path / "bad.json"
         if text is None:

@@ -225,7 +225,7 @@ def test_sole_pairs_lift_and_move_the_layout_points() -> None:
     (a fraction of the heel-to-MTP length) above the sole plane, the toe pair moves forward."""
     model = osc.Model.human_lower_body()
     depth = osc.Model.human_lower_body_sole_depth()
-    pairs = [(-0.05, 0.1, 0.06, False), (0.1, 0.12, 0.0, False), (0.9, 0.2, 0.0, False), (1.42, 0.12, 0.0, True)]
+    pairs = [(-0.05, 0.0, 0.1, 0.06, False), (0.1, 0.0, 0.12, 0.0, False), (0.9, 0.0, 0.2, 0.0, False), (1.42, 0.0, 0.12, 0.0, True)]
     feet = {"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": pairs}}
     c = osc.ContactModel(model, "gerritsen", feet=feet, sole_depth=depth)
     default = osc.ContactModel(model, "gerritsen", feet={"right": {"heel": "calcn_r", "toes": "toes_r"}}, sole_depth=depth)
@@ -239,13 +239,13 @@ def test_sole_pairs_lift_and_move_the_layout_points() -> None:
     np.testing.assert_allclose(heights[2:], 0.0, atol=1e-9)
     np.testing.assert_allclose(x[6] - x[2], (1.42 - 0.1) * length, rtol=1e-6)
     assert c.point_frames == ["calcn_r"] * 6 + ["toes_r"] * 2
-    bad = [(0.1, 0.1, 0.0, False)] * 3
-    with pytest.raises(osc.InputError, match=re.escape("feet['right']['pairs']: expected four (forward, half_width, lift, on_toes) entries, got 3 entries")):
+    bad = [(0.1, 0.0, 0.1, 0.0, False)] * 3
+    with pytest.raises(osc.InputError, match=re.escape("feet['right']['pairs']: expected four (forward, lateral, half_width, lift, on_toes) entries, got 3 entries")):
         osc.ContactModel(model, feet={"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": bad}})
-    with pytest.raises(osc.InputError, match=re.escape("feet['right']['pairs'][3]: expected (forward, half_width, lift, on_toes)")):
-        osc.ContactModel(model, feet={"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": bad + [(1.0, "wide", 0.0, True)]}})
-    with pytest.raises(osc.InputError, match="pair 1: forward 0.1 and lift NaN must be finite"):
-        osc.ContactModel(model, feet={"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": [pairs[0], (0.1, 0.1, math.nan, False), pairs[2], pairs[3]]}})
+    with pytest.raises(osc.InputError, match=re.escape("feet['right']['pairs'][3]: expected (forward, lateral, half_width, lift, on_toes)")):
+        osc.ContactModel(model, feet={"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": bad + [(1.0, 0.0, "wide", 0.0, True)]}})
+    with pytest.raises(osc.InputError, match="pair 1: forward 0.1, lateral 0 and lift NaN must be finite"):
+        osc.ContactModel(model, feet={"right": {"heel": "calcn_r", "toes": "toes_r", "pairs": [pairs[0], (0.1, 0.0, 0.1, math.nan, False), pairs[2], pairs[3]]}})
     with pytest.raises(osc.InputError, match="'pairs' goes with 'heel' and 'toes'"):
         osc.ContactModel(model, feet={"f": {"frame": "calcn_r", "points": np.zeros((1, 3)), "pairs": pairs}})
 

@@ -177,10 +177,10 @@ def test_input_errors_without_shared_data(tmp_path: Path) -> None:
         osc.optimal_foot_trajectories(model, motion, None)  # type: ignore[arg-type]
     with pytest.raises(osc.InputError, match="^settings: unknown key 'x'"):
         osc.optimal_foot_trajectories(model, motion, missing, {"x": 1})
-    with pytest.raises(osc.InputError, match=re.escape("settings['sole_pairs']: expected four (forward, half_width, lift, on_toes) entries")):
-        osc.optimal_foot_trajectories(model, motion, missing, {"sole_pairs": [(0.1, 0.1, 0.0, False)]})
+    with pytest.raises(osc.InputError, match=re.escape("settings['sole_pairs']: expected four (forward, lateral, half_width, lift, on_toes) entries")):
+        osc.optimal_foot_trajectories(model, motion, missing, {"sole_pairs": [(0.1, 0.0, 0.1, 0.0, False)]})
     with pytest.raises(osc.InputError, match="sole_pairs"):
-        osc.optimal_foot_trajectories(model, motion, missing, {"sole_pairs": [(0.1, -0.1, 0.0, False)] * 4})
+        osc.optimal_foot_trajectories(model, motion, missing, {"sole_pairs": [(0.1, 0.0, -0.1, 0.0, False)] * 4})
     with pytest.raises(osc.InputError, match="^time_range"):
         osc.optimal_foot_trajectories(model, motion, missing, time_range=(1.0, 0.0))
     with pytest.raises(osc.ModelFileNotFoundError):

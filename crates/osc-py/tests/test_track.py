@@ -74,8 +74,8 @@ def test_track_settings_reach_the_controller_and_refuse_bad_values() -> None:
         ({"reference_transition": [0.04]}, r"settings\['reference_transition'\]: expected \(window s, weight\), got 1 numbers"),
         ({"law_parameters": {"stiffness": 1.0}}, "unknown parameter 'stiffness' of the anderson law"),
         ({"coordinate_gains": {"knee_flexion_r": 100.0}}, "knee_flexion_r"),
-        ({"sole_pairs": [(0.1, 0.1, 0.0)] * 4}, r"settings\['sole_pairs'\]\[0\]: expected \(forward, half_width, lift, on_toes\)"),
-        ({"sole_pairs": [(0.1, 0.1, float("inf"), False)] * 4}, "sole_pairs"),
+        ({"sole_pairs": [(0.1, 0.1, 0.0)] * 4}, r"settings\['sole_pairs'\]\[0\]: expected \(forward, lateral, half_width, lift, on_toes\)"),
+        ({"sole_pairs": [(0.1, 0.0, 0.1, float("inf"), False)] * 4}, "sole_pairs"),
     ]:
         with pytest.raises(osc.InputError, match=message):
             osc.track(*args, settings={**trial.settings, **settings}, time_range=trial.time_range)

@@ -575,12 +575,14 @@ _LawName: TypeAlias = Literal["gerritsen", "anderson", "hunt_crossley"]
 """
 _LawParameters: TypeAlias = Mapping[str, float | Sequence[float]]
 """Changes to a law's defaults, by the names above (a float, or a sequence for a group)."""
-_SolePairs: TypeAlias = Sequence[tuple[float, float, float, bool]]
-"""The sole layout's four medial–lateral point pairs (8 points), each ``(forward, half_width, lift,
-on_toes)``: distance ahead of the heel body's origin, half the pair's width and height above the
-sole plane (a rounded heel or toe), all as fractions of the heel-to-MTP length, and whether the
-pair is on the toes body. Default ``[(0.10, 0.12, 0, False), (0.50, 0.15, 0, False), (0.90,
-0.20, 0, False), (1.22, 0.15, 0, True)]``: a flat sole 206 mm long on subject01."""
+_SolePairs: TypeAlias = Sequence[tuple[float, float, float, float, bool]]
+"""The sole layout's four medial–lateral point pairs (8 points), each ``(forward, lateral,
+half_width, lift, on_toes)``: distance ahead of the heel body's origin, offset of the pair's centre
+to the lateral side (along forward × up; the OpenSim feet mirror it on the left foot), half the
+pair's width and height above the sole plane (a rounded heel or toe), all as fractions of the
+heel-to-MTP length, and whether the pair is on the toes body. Default ``[(0.10, 0, 0.12, 0,
+False), (0.50, 0, 0.15, 0, False), (0.90, 0, 0.20, 0, False), (1.22, 0, 0.15, 0, True)]``: a flat
+sole 206 mm long on subject01."""
 _Foot: TypeAlias = Mapping[str, Any]
 """A foot: ``{"heel": body, "toes": body}`` (the default 8-point sole layout, ``sole_depth`` below
 the heel body's origin; the foot frame is the heel body's; ``"pairs": _SolePairs`` for another
