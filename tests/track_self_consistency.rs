@@ -116,8 +116,14 @@ fn the_simulation_becomes_the_measured_data_unchanged() {
 #[test]
 #[ignore = "not met: the second pass differs from the first by 1.2–6.5° RMS per joint angle (subtalar_r 6.5°, \
             subtalar_l 6.1°, hip_rotation_r 3.4°, hip_adduction_l 3.3°, pelvis list 3.0°) and by 4.6 / 5.4 mm RMS in the \
-            right / left foot position: the foot-trajectory solver does not recover the feet that produced the GRF \
-            (its stance samples stall where loaded points sit at the friction cap; see tests/walking_trial.rs)"]
+            right / left foot position: the feet that produced the GRF do not solve the foot-trajectory solver's \
+            equations. Its twist is the backward difference of the poses, the simulation's the semi-implicit Euler \
+            velocity (1–4 mm/s apart at the loaded points), which the Anderson friction state (set points that jump \
+            at the cap, the v_settle switch) turns into 10–17 N (right) and up to 41 N (left) of shear at the \
+            measured feet; with the simulation's own foot twists the rigid foot gives its GRF to 0.1 N tangential \
+            (2.3 N normal: the MTP). The solver moves the feet to match that, and where the wrench hardly fixes the \
+            pose (heel strike, pivot ratio 1e-10; late stance and push-off, 1e-4–1e-8) the slack QP moves the \
+            rotation at the rate box's 2 rad/s"]
 fn retracking_the_simulation_reproduces_it() {
     let Some(p) = passes() else { return };
     print_differences("second pass − first pass (analysed range):", &p.again, &p.first);

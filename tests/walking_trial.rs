@@ -124,8 +124,11 @@ fn the_demo_trial_tracks_through_and_is_compared_with_the_truth() {
 #[test]
 #[ignore = "not met: on the ideal trial (measured feet 0.18 mm RMS from the truth) the optimal feet are 3.9 / 4.2 mm RMS \
             from the true ones (6.4 / 5.4 before the dense QPs), most stance samples Stalled. The contact evaluation is not the cause (the rigid foot equals \
-            the full model to 1e-12); at the true poses 2–5 loaded points are at the friction cap (the truth's feet slide: \
-            it was made with the same solver), where the shear has no derivative along the slip and the SQP drifts"]
+            the full model to 1e-12), the data are: along the measured feet (the 120 Hz motion interpolated to 600 Hz; the \
+            contact state carried along them) \
+            the model's stance force differs from the measured GRF by 9 / 29 N RMS (max 41 / 108 N), which the solver \
+            matches by moving the feet; at the true poses 2–5 loaded points are at the friction cap (the truth's feet \
+            slide: it was made with the same solver), where the shear has no derivative along the slip and the SQP drifts"]
 fn the_optimal_feet_of_the_ideal_trial_are_the_true_feet() {
     use osc::control::TrackSettings;
     use osc::core::spatial::Vector3;
