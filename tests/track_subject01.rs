@@ -32,7 +32,8 @@ fn grf_settings() -> TrackSettingsBuilder {
 /// OSC_DECOUPLED=1 (the dynamically decoupled joint tracking; `root`: `DecoupledRoot`),
 /// OSC_ROOT_KP=<the pelvis dofs' Kp, s⁻² for the decoupled variants>, OSC_ROTATION_WEIGHT=<the
 /// optimal feet's rotation weight, 1/rad²>, OSC_CUTOFF=<the foot reference's smoothing cutoff, Hz>,
-/// OSC_SOLE=<16 numbers: (forward, lateral, half width, lift) of the four sole pairs>.
+/// OSC_SOLE=<16 numbers: (forward, lateral, half width, lift) of the four sole pairs>,
+/// OSC_STANCE=<the stance threshold, N>.
 fn explored() -> TrackSettingsBuilder {
     let env = |k: &str| std::env::var(k).ok();
     let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
@@ -40,7 +41,8 @@ fn explored() -> TrackSettingsBuilder {
     let rotation_weight = env("OSC_ROTATION_WEIGHT").and_then(|s| s.parse::<f64>().ok());
     let cutoff = env("OSC_CUTOFF").and_then(|s| s.parse::<f64>().ok());
     let sole = env("OSC_SOLE").map(|s| s.split(',').map(|x| x.trim().parse::<f64>().unwrap()).collect::<Vec<_>>());
-    if rotation_weight.is_some() || cutoff.is_some() || sole.is_some() {
+    let stance = env("OSC_STANCE").and_then(|s| s.parse::<f64>().ok());
+    if rotation_weight.is_some() || cutoff.is_some() || sole.is_some() || stance.is_some() {
         let d = osc::opt::Settings::default();
         let pairs = sole.map_or(d.sole_pairs, |v| {
             std::array::from_fn(|k| osc::contact::SolePair {
@@ -55,6 +57,7 @@ fn explored() -> TrackSettingsBuilder {
             .belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
             .weights(1.0, rotation_weight.unwrap_or(d.rotation_weight))
             .differentiation_cutoff(cutoff.or(d.differentiation_cutoff))
+            .stance_threshold(stance.unwrap_or(d.stance_threshold))
             .sole_pairs(pairs);
         builder = builder.optimisation(opt);
     }

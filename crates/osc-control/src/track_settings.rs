@@ -132,8 +132,8 @@ impl TrackSettingsBuilder {
         self.opt = self.opt.sole_pairs(pairs);
         self
     }
-    /// Replaces the optimisation settings builder as a whole (the belt, law, rate and depth set
-    /// above are then those of `opt`).
+    /// Replaces the optimisation settings builder as a whole (the belt, law, rate, depth, sole
+    /// pairs and stance threshold set above are then those of `opt`).
     pub fn optimisation(mut self, opt: osc_opt::SettingsBuilder) -> Self {
         self.opt = opt;
         self
@@ -162,8 +162,11 @@ impl TrackSettingsBuilder {
         self.s.settle_time = t;
         self
     }
+    /// The stance threshold of the gait events and of the optimal feet (as Python's
+    /// `stance_threshold`) \[N\].
     pub fn stance_threshold(mut self, n: f64) -> Self {
         self.s.stance_threshold = n;
+        self.opt = self.opt.stance_threshold(n);
         self
     }
     pub fn expected_wrench(mut self, e: ExpectedWrench) -> Self {
