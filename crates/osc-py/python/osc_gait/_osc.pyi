@@ -586,7 +586,8 @@ sole 206 mm long on subject01."""
 _Foot: TypeAlias = Mapping[str, Any]
 """A foot: ``{"heel": body, "toes": body}`` (the default 8-point sole layout, ``sole_depth`` below
 the heel body's origin; the foot frame is the heel body's; ``"pairs": _SolePairs`` for another
-layout) or ``{"frame": name, "points": (n, 3), "bodies": [name] * n}`` (explicit points [m] in the
+layout, whose lateral offsets point along forward × up, the right foot's lateral side: negate
+them for a left foot) or ``{"frame": name, "points": (n, 3), "bodies": [name] * n}`` (explicit points [m] in the
 frames ``bodies``, default all in ``frame``)."""
 
 @final
