@@ -226,6 +226,9 @@ fn lifted_pairs_sit_above_the_sole_plane() {
         .build(&model)
         .unwrap_err();
     assert!(matches!(&err, ContactError::Layout { reason, .. } if reason.contains("pair 3")), "{err}");
+    let odd = SoleLayout { lateral_sign: 0.5, ..layout };
+    let err = ContactModel::builder().foot(FootSpec::default_layout("f", "heel", "toes").layout(odd)).build(&model).unwrap_err();
+    assert!(matches!(&err, ContactError::Layout { reason, .. } if reason.contains("lateral sign 0.5")), "{err}");
 }
 
 #[test]

@@ -131,6 +131,9 @@ impl SoleLayout {
         if !self.sole_depth.is_finite() || !lift.is_finite() {
             return Err(err(format!("sole depth {} and lift {} must be finite", self.sole_depth, lift)));
         }
+        if self.lateral_sign != 1.0 && self.lateral_sign != -1.0 {
+            return Err(err(format!("lateral sign {} must be 1 (right foot) or −1 (left)", self.lateral_sign)));
+        }
         for (k, p) in self.pairs.iter().enumerate() {
             if !(p.forward.is_finite() && p.lateral.is_finite() && p.half_width.is_finite() && p.half_width >= 0.0 && p.lift.is_finite()) {
                 return Err(err(format!(
