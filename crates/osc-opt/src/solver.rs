@@ -7,7 +7,7 @@ use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus, SupportedConeT, ZeroConeT,
 };
-use nalgebra::{Matrix6, SMatrix, SVector, Vector6};
+use nalgebra::{Matrix6, Vector6};
 use osc_contact::{
     ContactModel, ContactState, FootEvaluation, GroundReaction, PointContact, PointState, RigidFoot, WrenchPoint,
 };
@@ -238,41 +238,35 @@ struct BoxQp<'a> {
 
 impl BoxQp<'_> {
     /// The minimiser with the variables of `set` held at their bounds and the others free (no
-    /// bounds): the least-squares problem `[W^½ a_F; H_F^½] δ_F ≈ [W^½ (b − a_X δ_X); −H_F^-½ he_F]`
-    /// by QR (the 10⁸ weights cost the square root of their condition, not all of it).
+    /// bounds): the least-squares problem `[H_F^½; W^½ a_F] δ_F ≈ [−H_F^-½ he_F; W^½ (b − a_X δ_X)]`
+    /// by QR (the 10⁸ weights cost the square root of their condition, not all of it); a bound
+    /// variable is the row `δ_j = bound` with a zero column in the wrench rows.
     fn subspace(&self, set: &[Bound; 6]) -> Option<Vector6<f64>> {
-        let mut k = SMatrix::<f64, 12, 6>::zeros();
-        let mut rhs = SVector::<f64, 12>::zeros();
-        for i in 0..6 {
-            rhs[i] = self.w[i].sqrt() * self.b[i];
-        }
+        let mut diag = [0.0; 6];
+        let mut top = Vector6::zeros();
+        let mut dense = Matrix6::zeros();
+        let sw = self.w.map(f64::sqrt);
+        let mut bottom = sw.component_mul(self.b);
         for j in 0..6 {
             match set[j] {
                 Bound::Free => {
                     for i in 0..6 {
-                        k[(i, j)] = self.w[i].sqrt() * self.a[(i, j)];
+                        dense[(i, j)] = sw[i] * self.a[(i, j)];
                     }
-                    let sh = self.h[j].sqrt();
-                    k[(6 + j, j)] = sh;
-                    rhs[6 + j] = -self.he[j] / sh;
+                    diag[j] = self.h[j].sqrt();
+                    top[j] = -self.he[j] / diag[j];
                 }
                 bound => {
                     let v = if bound == Bound::Lower { self.lo[j] } else { self.hi[j] };
                     for i in 0..6 {
-                        rhs[i] -= self.w[i].sqrt() * self.a[(i, j)] * v;
+                        bottom[i] -= sw[i] * self.a[(i, j)] * v;
                     }
-                    k[(6 + j, j)] = 1.0;
-                    rhs[6 + j] = v;
+                    diag[j] = 1.0;
+                    top[j] = v;
                 }
             }
         }
-        let qr = k.qr();
-        qr.q_tr_mul(&mut rhs);
-        let r = qr.r();
-        if (0..6).any(|i| r[(i, i)] == 0.0 || r[(i, i)].is_nan()) {
-            return None;
-        }
-        r.solve_upper_triangular(&rhs.fixed_rows::<6>(0).into_owned()).filter(|d| d.iter().all(|x| x.is_finite()))
+        diagonal_over_dense_least_squares(&diag, dense, top, bottom)
     }
 
     /// The bound variable of `set` whose multiplier has the wrong sign by most (relative to the
@@ -300,6 +294,47 @@ impl BoxQp<'_> {
     fn clamp(&self, d: &Vector6<f64>) -> Vector6<f64> {
         d.zip_zip_map(self.lo, self.hi, |x, l, u| x.clamp(l, u))
     }
+}
+
+/// The least-squares solution of `[D; B] x ≈ [c; e]`, `D = diag(d)` and `B` dense (6 × 6 each),
+/// by Householder QR that keeps the structure: column j's reflection mixes row j of `D` with the
+/// rows of `B` only (rows below j in `D` are still zero in column j, and a reflection fills no
+/// other row), so each reflector has 7 entries instead of 12 − j. `None` when R is singular or
+/// the solution is not finite.
+fn diagonal_over_dense_least_squares(
+    d: &[f64; 6],
+    mut b: Matrix6<f64>,
+    mut c: Vector6<f64>,
+    mut e: Vector6<f64>,
+) -> Option<Vector6<f64>> {
+    let mut r = Matrix6::from_diagonal(&Vector6::from_column_slice(d));
+    for j in 0..6 {
+        let sigma = b.column(j).norm_squared();
+        if sigma == 0.0 {
+            // Nothing below the diagonal: the column is reduced already.
+            continue;
+        }
+        let x0 = r[(j, j)];
+        let norm = (x0 * x0 + sigma).sqrt();
+        // R_jj of the sign opposite to x0, so v0 = x0 − R_jj does not cancel.
+        let rjj = if x0 >= 0.0 { -norm } else { norm };
+        let v0 = x0 - rjj;
+        let beta = 2.0 / (v0 * v0 + sigma);
+        let vb = b.column(j).into_owned();
+        for k in j + 1..6 {
+            let s = beta * (v0 * r[(j, k)] + vb.dot(&b.column(k)));
+            r[(j, k)] -= s * v0;
+            b.column_mut(k).axpy(-s, &vb, 1.0);
+        }
+        let s = beta * (v0 * c[j] + vb.dot(&e));
+        c[j] -= s * v0;
+        e.axpy(-s, &vb, 1.0);
+        r[(j, j)] = rjj;
+    }
+    if (0..6).any(|i| r[(i, i)] == 0.0 || r[(i, i)].is_nan()) {
+        return None;
+    }
+    r.solve_upper_triangular(&c).filter(|x| x.iter().all(|v| v.is_finite()))
 }
 
 /// [`BoxQp`]'s solution. It is strictly convex, so a point that meets its KKT conditions (free
