@@ -48,13 +48,17 @@ impl DenseLu {
             if pivot == 0.0 || !pivot.is_finite() {
                 return 0.0;
             }
-            for i in k + 1..n {
-                let l = a[(i, k)] / pivot;
-                a[(i, k)] = l;
-                if l != 0.0 {
-                    for j in k + 1..n {
-                        a[(i, j)] -= l * a[(k, j)];
-                    }
+            // The multipliers into column k, then the trailing columns updated one (contiguous,
+            // column-major) column at a time: the same operations per entry as row by row.
+            let (left, right) = a.as_mut_slice().split_at_mut((k + 1) * n);
+            let l = &mut left[k * n + k + 1..];
+            for li in l.iter_mut() {
+                *li /= pivot;
+            }
+            for col in right.chunks_exact_mut(n) {
+                let akj = col[k];
+                for (x, li) in col[k + 1..].iter_mut().zip(l.iter()) {
+                    *x -= li * akj;
                 }
             }
         }

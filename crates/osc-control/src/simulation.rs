@@ -109,8 +109,12 @@ pub struct Simulator {
     rhs: Vec<f64>,
     scratch: Vec<f64>,
     step_q: Vec<f64>,
-    jtlj: DMatrix<f64>,
+    /// `m × nv`: ΛJ, and the controller's step matrix before its product with Jᵀ (see
+    /// [`Simulator::assemble_controller`]).
     lj: DMatrix<f64>,
+    task_y: DMatrix<f64>,
+    /// `[m]` the joint feedback's rate through the task space.
+    task_mix: Vec<f64>,
     /// The controller's part of the step matrix (`−dt ∂τ/∂v − dt² ∂τ/∂q`) and of its right-hand
     /// side, for [`Simulator::applied`].
     ctrl_matrix: DMatrix<f64>,
@@ -208,8 +212,9 @@ impl Simulator {
             rhs: vec![0.0; nv],
             scratch: vec![0.0; nv],
             step_q: vec![0.0; model.nq()],
-            jtlj: DMatrix::zeros(nv, nv),
             lj: DMatrix::zeros(task_dim, nv),
+            task_y: DMatrix::zeros(task_dim, nv),
+            task_mix: vec![0.0; task_dim],
             ctrl_matrix: DMatrix::zeros(nv, nv),
             ctrl_rhs: vec![0.0; nv],
             applied: DVector::zeros(nv),
@@ -272,7 +277,7 @@ impl Simulator {
         if self.expected_wrench == ExpectedWrench::Measured {
             self.linearise_contact();
         }
-        self.assemble(model, data, v, reference);
+        self.assemble(model, data, v, reference)?;
         self.pivot_ratio = self.lu.factorize();
         if self.pivot_ratio == 0.0 {
             return Err(ControlError::Diverged { time: t, cause: "the step matrix is singular".into() });
@@ -427,21 +432,36 @@ impl Simulator {
     }
 
     /// The step matrix into the LU workspace and the right-hand side into `rhs`.
-    fn assemble(&mut self, model: &Model, data: &Data, v: &[f64], reference: &StepReference) {
+    fn assemble(&mut self, model: &Model, data: &Data, v: &[f64], reference: &StepReference) -> Result<(), ControlError> {
+        self.assemble_controller(model, data, v, reference)?;
+        let nv = model.nv();
+        let a_mat = self.lu.matrix_mut();
+        for ((a, mm), ctrl) in a_mat.as_mut_slice().iter_mut().zip(data.mass_matrix.as_slice()).zip(self.ctrl_matrix.as_slice()) {
+            *a = mm + ctrl;
+        }
+        for r in 0..nv {
+            self.rhs[r] = self.controller.tau[r] + self.contact_output.tau[r] - data.nle[r] + self.ctrl_rhs[r];
+        }
+        self.assemble_contact(data);
+        Ok(())
+    }
+
+    /// The controller's part of the step: `ctrl_matrix = ckv JᵀΛJ + N_M diag(g)` with
+    /// `ckv = dt Kv + dt² Kp`, `g = dt Kv_j + dt² Kp_j` per dof and the joint tracking's stiffness
+    /// `N_M` = N (PD) or N M = M − JᵀΛJ (decoupled), column by column; `ctrl_rhs` its feedback
+    /// against the reference's motion over the step. With `N = 1 − Jᵀ J̄ᵀ` both terms share one
+    /// product with Jᵀ: `ctrl_matrix = Jᵀ Y + diag(g)` (or `+ M diag(g)`) with
+    /// `Y = ckv ΛJ − (J̄ᵀ or ΛJ) diag(g)`, O(m·|support|·nv) where the two forms cost O(m·nv²) each.
+    fn assemble_controller(&mut self, model: &Model, data: &Data, v: &[f64], reference: &StepReference) -> Result<(), ControlError> {
         let dt = self.settings.dt;
         let nv = model.nv();
-        let s = self.controller.settings().clone();
+        let s = self.controller.settings();
+        let (ckv, ckp, tracking) = (dt * s.foot_kv + dt * dt * s.foot_kp, dt * s.foot_kp, s.joint_tracking);
+        let foot_kv = s.foot_kv;
         let task = self.controller.task();
         let (j, lambda, jbar_t) = (&task.jacobian, &task.lambda, &task.jbar_t);
         let m = j.nrows();
-        // JᵀΛJ (symmetric): ΛJ first.
         self.lj.gemm(1.0, lambda, j, 0.0);
-        self.jtlj.gemm_tr(1.0, j, &self.lj, 0.0);
-        let jtlj = &self.jtlj;
-        let a_mat = self.lu.matrix_mut();
-        let (ckv, ckp) = (dt * s.foot_kv + dt * dt * s.foot_kp, dt * s.foot_kp);
-        let tau = &self.controller.tau;
-        let tau_c = &self.contact_output.tau;
         // The feedback evaluated at the step's end against the reference at the step's end:
         // dt Kp (V_ref − V) + dt Kv a_ref in task space (mapped by JᵀΛ), the same with the joint
         // reference; without the reference's motion over the step the loop would lag it by V dt.
@@ -450,7 +470,7 @@ impl Simulator {
             for r in 0..6 {
                 let row = 6 * t + r;
                 let jv: f64 = (0..nv).map(|k| j[(row, k)] * v[k]).sum();
-                self.task_rate[row] = ckp * (vr[r] - jv) + dt * s.foot_kv * ar[r];
+                self.task_rate[row] = ckp * (vr[r] - jv) + dt * foot_kv * ar[r];
             }
         }
         let (jkp, jkv) = self.controller.joint_gains();
@@ -458,39 +478,53 @@ impl Simulator {
         for k in 0..nv {
             self.joint_rate[k] = dt * jkp[k] * (reference.v[k] - v[k]) + dt * jkv[k] * reference.a[k];
         }
-        for r in 0..nv {
-            let mut ctrl_rhs = 0.0;
+        // Whether dof c's joint-tracking column is N M (decoupled) or N.
+        let decoupled = |c: usize| match tracking {
+            JointTracking::Pd => false,
+            JointTracking::Decoupled => true,
+            JointTracking::DecoupledRoot => root.contains(&c),
+        };
+        // Y, and u = (ΛJ or J̄ᵀ) joint_rate for the right-hand side's `N_M joint_rate = ... − Jᵀ u`.
+        self.task_mix.fill(0.0);
+        for c in 0..nv {
+            let g = dt * jkv[c] + dt * dt * jkp[c];
+            let src = if decoupled(c) { &self.lj } else { jbar_t };
             for b in 0..m {
-                ctrl_rhs += self.lj[(b, r)] * self.task_rate[b];
+                self.task_y[(b, c)] = ckv * self.lj[(b, c)] - g * src[(b, c)];
+                self.task_mix[b] += src[(b, c)] * self.joint_rate[c];
             }
-            for c in 0..nv {
-                let mm = data.mass_matrix[(r, c)];
-                // The joint tracking's stiffness: N (PD) or N M = M − JᵀΛJ (decoupled).
-                let decoupled = match s.joint_tracking {
-                    JointTracking::Pd => false,
-                    JointTracking::Decoupled => true,
-                    JointTracking::DecoupledRoot => root.contains(&c),
-                };
-                let nj = if decoupled {
-                    mm - jtlj[(r, c)]
-                } else {
-                    let mut jt_jbar = 0.0;
-                    for b in 0..m {
-                        jt_jbar += j[(b, r)] * jbar_t[(b, c)];
-                    }
-                    (if r == c { 1.0 } else { 0.0 }) - jt_jbar
-                };
-                let ctrl = ckv * jtlj[(r, c)] + (dt * jkv[c] + dt * dt * jkp[c]) * nj;
-                self.ctrl_matrix[(r, c)] = ctrl;
-                a_mat[(r, c)] = mm + ctrl;
-                ctrl_rhs += nj * self.joint_rate[c];
-            }
-            self.ctrl_rhs[r] = ctrl_rhs;
-            self.rhs[r] = tau[r] + tau_c[r] - data.nle[r] + ctrl_rhs;
         }
+        task.transpose_mul(&self.task_y, &mut self.ctrl_matrix)?;
+        for c in 0..nv {
+            let g = dt * jkv[c] + dt * dt * jkp[c];
+            if decoupled(c) {
+                for r in 0..nv {
+                    self.ctrl_matrix[(r, c)] += g * data.mass_matrix[(r, c)];
+                }
+            } else {
+                self.ctrl_matrix[(c, c)] += g;
+            }
+        }
+        for r in 0..nv {
+            let mut f = if decoupled(r) { 0.0 } else { self.joint_rate[r] };
+            for b in 0..m {
+                f += self.lj[(b, r)] * self.task_rate[b] - j[(b, r)] * self.task_mix[b];
+            }
+            for c in (0..nv).filter(|&c| decoupled(c)) {
+                f += data.mass_matrix[(r, c)] * self.joint_rate[c];
+            }
+            self.ctrl_rhs[r] = f;
+        }
+        Ok(())
+    }
+
+    /// The contact's part of the step (under [`ExpectedWrench::Measured`]).
+    fn assemble_contact(&mut self, data: &Data) {
+        let dt = self.settings.dt;
+        let a_mat = self.lu.matrix_mut();
         // Contact: −Σ_b J_bᵀ (dt² D_X + dt D_V) J_b, and dt J_bᵀ D_X V_b on the right.
         // With the model's wrench fed forward the closed loop does not depend on the contact: its
-        // compensation, like the feedback above, is taken at the step's end, and the contact's
+        // compensation, like the controller's feedback, is taken at the step's end, and the contact's
         // stiffness cancels from the step matrix.
         if self.expected_wrench == ExpectedWrench::Model {
             return;

@@ -266,6 +266,29 @@ impl TaskSpace {
         }
     }
 
+    /// `out = Jᵀ x` for an `m × n` matrix `x` (`out` is `nv × n`), by 6-row blocks skipping those
+    /// of J off each task's support: O(m·|support|·n) instead of O(m·nv·n).
+    pub fn transpose_mul(&self, x: &DMatrix<f64>, out: &mut DMatrix<f64>) -> Result<()> {
+        let (m, nv, nt) = (self.dim(), self.jacobian.ncols(), self.frames.len());
+        if x.nrows() != m {
+            return Err(Error::WrongLength { what: "rows of x in transpose_mul (task rows)", expected: m, got: x.nrows() });
+        }
+        if out.shape() != (nv, x.ncols()) {
+            return Err(Error::WrongLength { what: "rows of out in transpose_mul (nv)", expected: nv, got: out.nrows() });
+        }
+        let (j, xb) = (blocks(&self.jacobian), blocks(x));
+        out.fill(0.0);
+        for (c, oc) in out.as_mut_slice().chunks_exact_mut(nv).enumerate() {
+            for (t, support) in self.support.iter().enumerate() {
+                let xc = &xb[c * nt + t];
+                for &r in support {
+                    oc[r] += dot6(&j[r * nt + t], xc);
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// `out = N τ = τ − Jᵀ (J̄ᵀ τ)` without forming N (O(m·nv) instead of O(m·nv²)); valid after
     /// `update`.
     pub fn project_null_space(&self, tau: &[f64], out: &mut [f64]) -> Result<()> {
