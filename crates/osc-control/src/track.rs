@@ -152,6 +152,7 @@ pub fn track(
             }
         }
     }
+    rec.last_residuals(model, &data);
     wall.simulate = t.elapsed().as_secs_f64();
 
     // Inverse dynamics of the same data, then the metrics.
@@ -370,11 +371,19 @@ impl Recorder {
         }
     }
 
-    /// Replaces the last sample's torques and residuals by those the step from it applied.
+    /// Replaces the last sample's torques by those the step from it applied, and adds their
+    /// residuals.
     fn applied(&mut self, model: &Model, data: &Data, tau: &[f64]) {
-        if let (Some(t), Some(res)) = (self.tau.last_mut(), self.residuals.last_mut()) {
+        if let Some(t) = self.tau.last_mut() {
             t.copy_from_slice(tau);
-            *res = residual_wrench(model, data, tau);
+            self.residuals.push(residual_wrench(model, data, tau));
+        }
+    }
+
+    /// The residuals of the last sample, which no step follows: of the controller's torques.
+    fn last_residuals(&mut self, model: &Model, data: &Data) {
+        if let Some(t) = self.tau.last().filter(|_| self.residuals.len() < self.tau.len()) {
+            self.residuals.push(residual_wrench(model, data, t));
         }
     }
 
@@ -390,9 +399,8 @@ impl Recorder {
     ) -> Result<(), ControlError> {
         self.q.push(q.to_vec());
         self.v.push(v.to_vec());
-        let tau = sim.controller.tau.as_slice().to_vec();
-        self.residuals.push(residual_wrench(model, data, &tau));
-        self.tau.push(tau);
+        // The residuals follow with the torques the step applies ([`Recorder::applied`]).
+        self.tau.push(sim.controller.tau.as_slice().to_vec());
         self.q_reference.push(q_ref.to_vec());
         let out = &sim.contact_output;
         for (f, foot) in sim.contact.feet().iter().enumerate() {

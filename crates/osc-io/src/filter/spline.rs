@@ -293,7 +293,10 @@ impl SmoothingSpline {
     /// The derivatives 0..K at `t` (as [`eval`](Self::eval) of each), locating `t` once.
     pub fn derivatives<const K: usize>(&self, t: f64) -> [f64; K] {
         match self.interval(t) {
-            Some(i) => std::array::from_fn(|d| self.eval_in(i, t, d)),
+            Some(i) => {
+                let (h, u, c) = self.local(i, t);
+                std::array::from_fn(|d| piece_derivative(c, h, u, d))
+            }
             None => std::array::from_fn(|d| self.eval_outside(t, d)),
         }
     }
@@ -309,19 +312,16 @@ impl SmoothingSpline {
 
     /// The `d`-th derivative at `t` in interval `i`.
     fn eval_in(&self, i: usize, t: f64, d: usize) -> f64 {
+        let (h, u, c) = self.local(i, t);
+        piece_derivative(c, h, u, d)
+    }
+
+    /// Interval `i`'s width h, the local coordinate `u = (t − xᵢ) / h` of `t` and its polynomial's
+    /// coefficients in u.
+    fn local(&self, i: usize, t: f64) -> (f64, f64, &[f64]) {
         let m2 = 2 * self.m;
-        if d >= m2 {
-            return 0.0;
-        }
         let h = self.x[i + 1] - self.x[i];
-        let u = (t - self.x[i]) / h;
-        let c = &self.coef[i * m2..(i + 1) * m2];
-        // q^(d)(u) = Σ_{k≥d} c_k k!/(k−d)! u^{k−d}
-        let mut v = 0.0;
-        for k in (d..m2).rev() {
-            v = v * u + c[k] * falling(k, d);
-        }
-        v / h.powi(d as i32)
+        (h, (t - self.x[i]) / h, &self.coef[i * m2..(i + 1) * m2])
     }
 
     /// The `d`-th derivative at `t` outside the knots (or NaN `t`).
@@ -384,6 +384,19 @@ pub fn smoothing_parameter_for_cutoff(dt: f64, cutoff_hz: f64, degree: usize, ga
 
 /// k!/(k−d)! (1 when d = 0).
 #[inline]
+/// The `d`-th derivative in t of the piece `q(u) = Σ c_k u^k`, `u = (t − xᵢ) / h`:
+/// `q^(d)(u) / h^d` with `q^(d)(u) = Σ_{k≥d} c_k k!/(k−d)! u^{k−d}`.
+fn piece_derivative(c: &[f64], h: f64, u: f64, d: usize) -> f64 {
+    if d >= c.len() {
+        return 0.0;
+    }
+    let mut v = 0.0;
+    for k in (d..c.len()).rev() {
+        v = v * u + c[k] * falling(k, d);
+    }
+    v / h.powi(d as i32)
+}
+
 fn falling(k: usize, d: usize) -> f64 {
     ((k - d + 1)..=k).map(|v| v as f64).product()
 }
