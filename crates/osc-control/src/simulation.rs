@@ -410,20 +410,8 @@ impl Simulator {
             let a_u = n * (jac.dn_dhdot * n.transpose()) + jac.dt_dhdot * n.transpose() + jac.dt_dslip * p;
             let x = pc.position;
             let xs = skew(&x);
-            // G = [1, −[x]×]: a point's displacement (velocity) from the body's spatial one.
-            let mut g = nalgebra::Matrix3x6::zeros();
-            g.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
-            g.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-xs));
-            let fs = skew(&pc.force_world);
-            let (bx, bu) = (a_x * g, a_u * g);
-            let dx = &mut self.d_x[pt.joint];
-            { let mut blk = dx.fixed_view_mut::<3, 6>(0, 0); blk += bx; }
-            let arm = xs * bx - fs * g;
-            { let mut blk = dx.fixed_view_mut::<3, 6>(3, 0); blk += arm; }
-            let dv = &mut self.d_v[pt.joint];
-            { let mut blk = dv.fixed_view_mut::<3, 6>(0, 0); blk += bu; }
-            let arm_u = xs * bu;
-            { let mut blk = dv.fixed_view_mut::<3, 6>(3, 0); blk += arm_u; }
+            add_point_derivative(&mut self.d_x[pt.joint], &a_x, &xs, &skew(&pc.force_world));
+            add_point_derivative(&mut self.d_v[pt.joint], &a_u, &xs, &Matrix3::zeros());
             let f_belt = -(jac.dt_dpos * belt_step);
             let db = &mut self.d_belt[pt.joint];
             { let mut blk = db.fixed_rows_mut::<3>(0); blk += f_belt; }
@@ -543,6 +531,19 @@ impl Simulator {
                 self.rhs[a] += sa6.dot(&dxv);
             }
         }
+    }
+}
+
+/// Adds a point's part of its body's wrench derivative: with `G = [1, −[x]×]` (the point's
+/// displacement from the body's spatial one) the force rows `A G` and the moment rows
+/// `[x]× A G − [f]× G` (the arm's change), by 3 × 3 blocks: `[A, −A[x]×; [x]×A − [f]×,
+/// ([f]× − [x]×A)[x]×]`.
+fn add_point_derivative(d: &mut Matrix6<f64>, a: &Matrix3<f64>, xs: &Matrix3<f64>, fs: &Matrix3<f64>) {
+    let xa = xs * a - fs;
+    let blocks = [(0, 0, *a), (0, 3, -(a * xs)), (3, 0, xa), (3, 3, -(xa * xs))];
+    for (r, c, b) in blocks {
+        let mut blk = d.fixed_view_mut::<3, 3>(r, c);
+        blk += b;
     }
 }
 
