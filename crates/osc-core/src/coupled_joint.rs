@@ -124,13 +124,26 @@ impl CoupledJoint {
         (r, v)
     }
 
+    /// The translation functions' values at q.
+    #[inline]
+    fn translation_values(&self, q: &[f64]) -> [FunctionValue; 3] {
+        [self.translations[0].eval(q), self.translations[1].eval(q), self.translations[2].eval(q)]
+    }
+
+    /// `p = Σᵢ tᵢ bᵢ` from the translation values.
+    #[inline]
+    fn translation(&self, tv: &[FunctionValue; 3]) -> Vector3<f64> {
+        let mut p = Vector3::zeros();
+        for (t, v) in self.translations.iter().zip(tv) {
+            p += t.axis * v.f;
+        }
+        p
+    }
+
     /// `X(q)`: the child body frame in the parent-side joint frame, `X_FM(q) · child_offset⁻¹`.
     pub fn transform(&self, q: &[f64]) -> Se3 {
         let (r, _) = self.rotation_parts(q);
-        let mut p = Vector3::zeros();
-        for t in &self.translations {
-            p += t.axis * t.eval(q).f;
-        }
+        let p = self.translation(&self.translation_values(q));
         Se3::new(r[0] * r[1] * r[2], p) * self.child_offset_inv
     }
 
@@ -148,6 +161,28 @@ impl CoupledJoint {
     pub fn subspace(&self, q: &[f64], s: &mut [Motion]) {
         let (r, v) = self.rotation_parts(q);
         let (w, rot) = self.axes_in_m(&r);
+        self.write_subspace(&w, &v, &rot, &self.translation_values(q), s);
+    }
+
+    /// [`transform`](Self::transform) and [`subspace`](Self::subspace) at once: the axis
+    /// functions, rotations and their product evaluated once (the same operations as the two).
+    pub fn transform_and_subspace(&self, q: &[f64], s: &mut [Motion]) -> Se3 {
+        let (r, v) = self.rotation_parts(q);
+        let (w, rot) = self.axes_in_m(&r);
+        let tv = self.translation_values(q);
+        self.write_subspace(&w, &v, &rot, &tv, s);
+        Se3::new(rot, self.translation(&tv)) * self.child_offset_inv
+    }
+
+    /// `S` from the axes seen from M, the rotation values, `R` and the translation values.
+    fn write_subspace(
+        &self,
+        w: &[Vector3<f64>; 3],
+        v: &[FunctionValue; 3],
+        rot: &nalgebra::Matrix3<f64>,
+        tv: &[FunctionValue; 3],
+        s: &mut [Motion],
+    ) {
         let rt = rot.transpose();
         for (c, col) in s.iter_mut().enumerate() {
             let mut m = Motion::zero();
@@ -156,9 +191,9 @@ impl CoupledJoint {
                     m.ang += w[j] * v[j].df;
                 }
             }
-            for t in &self.translations {
+            for (t, tvi) in self.translations.iter().zip(tv) {
                 if t.coordinate == Some(c) {
-                    m.lin += rt * (t.axis * t.eval(q).df);
+                    m.lin += rt * (t.axis * tvi.df);
                 }
             }
             *col = self.child_offset.act_motion(&m);

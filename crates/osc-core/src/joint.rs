@@ -103,6 +103,16 @@ impl JointKind {
         }
     }
 
+    /// [`transform`](Self::transform) and [`update_subspace`](Self::update_subspace) at once (a
+    /// coupled joint evaluates its functions and rotations once for both).
+    #[inline]
+    pub fn transform_and_subspace(&self, q: &[f64], s: &mut [Motion]) -> Se3 {
+        match self {
+            JointKind::Coupled(c) => c.transform_and_subspace(q, s),
+            _ => self.transform(q),
+        }
+    }
+
     /// `Ṡ q̇` in the child frame: zero for constant subspaces.
     #[inline]
     pub fn subspace_rate(&self, q: &[f64], qd: &[f64]) -> Motion {

@@ -87,13 +87,10 @@ pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
             JointPath::Fixed => {}
             JointPath::General => {
                 let qi = &q[j.idx_q..j.idx_q + j.nq];
-                let x_j = j.kind.transform(qi);
+                let dofs = iv..iv + j.nv;
+                let x_j = j.kind.transform_and_subspace(qi, &mut data.s_local[dofs.clone()]);
                 trans += rot * x_j.trans;
                 rot *= x_j.rot;
-                let dofs = iv..iv + j.nv;
-                if !j.kind.has_constant_subspace() {
-                    j.kind.update_subspace(qi, &mut data.s_local[dofs.clone()]);
-                }
                 let o_m_i = Se3::new(rot, trans);
                 for k in dofs {
                     data.o_s[k] = o_m_i.act_motion(&data.s_local[k]);
