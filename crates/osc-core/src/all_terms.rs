@@ -17,7 +17,7 @@ pub fn compute_all_terms(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
-    update_velocities(model, data, q, v);
+    update_velocities(model, data, v);
     update_mass_matrix(model, data);
     update_nonlinear_effects(model, data, None);
     factorize_mass_matrix(model, data)

@@ -17,6 +17,7 @@ use crate::error::ModelError;
 use crate::function::{CoordinateFunction, FunctionValue};
 use crate::joint::axis_rotation;
 use crate::spatial::{Motion, Se3, Vector3};
+use nalgebra::Matrix3;
 
 /// One of the six axes: a unit direction and the function of one coordinate (or none) that
 /// gives the rotation angle [rad] or translation [m] along it.
@@ -47,6 +48,23 @@ impl TransformAxis {
     #[inline]
     fn rate(&self, qd: &[f64]) -> f64 {
         self.coordinate.map_or(0.0, |c| qd[c])
+    }
+}
+
+/// What `S(q)` and `Ṡ q̇` need from q: the axes seen from M, `R` and the axis functions' values.
+/// The kinematics keep them from the placements' pass for the velocities' at the same q.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CoupledTerms {
+    w: [Vector3<f64>; 3],
+    rot: Matrix3<f64>,
+    v: [FunctionValue; 3],
+    tv: [FunctionValue; 3],
+}
+
+impl Default for CoupledTerms {
+    fn default() -> Self {
+        let zero = FunctionValue { f: 0.0, df: 0.0, ddf: 0.0 };
+        Self { w: [Vector3::zeros(); 3], rot: Matrix3::identity(), v: [zero; 3], tv: [zero; 3] }
     }
 }
 
@@ -157,32 +175,30 @@ impl CoupledJoint {
         ([w1, w2, w3], r[0] * r[1] * r[2])
     }
 
+    /// The terms of `S` and `Ṡ q̇` at q.
+    fn terms(&self, q: &[f64]) -> CoupledTerms {
+        let (r, v) = self.rotation_parts(q);
+        let (w, rot) = self.axes_in_m(&r);
+        CoupledTerms { w, rot, v, tv: self.translation_values(q) }
+    }
+
     /// Writes `S(q)` (body frame) into `s` (k columns).
     pub fn subspace(&self, q: &[f64], s: &mut [Motion]) {
-        let (r, v) = self.rotation_parts(q);
-        let (w, rot) = self.axes_in_m(&r);
-        self.write_subspace(&w, &v, &rot, &self.translation_values(q), s);
+        self.write_subspace(&self.terms(q), s);
     }
 
-    /// [`transform`](Self::transform) and [`subspace`](Self::subspace) at once: the axis
+    /// [`transform`](Self::transform) and [`subspace`](Self::subspace) at once, and their
+    /// terms into `terms` (for [`subspace_rate_of`](Self::subspace_rate_of)): the axis
     /// functions, rotations and their product evaluated once (the same operations as the two).
-    pub fn transform_and_subspace(&self, q: &[f64], s: &mut [Motion]) -> Se3 {
-        let (r, v) = self.rotation_parts(q);
-        let (w, rot) = self.axes_in_m(&r);
-        let tv = self.translation_values(q);
-        self.write_subspace(&w, &v, &rot, &tv, s);
-        Se3::new(rot, self.translation(&tv)) * self.child_offset_inv
+    pub fn transform_and_subspace(&self, q: &[f64], s: &mut [Motion], terms: &mut CoupledTerms) -> Se3 {
+        *terms = self.terms(q);
+        self.write_subspace(terms, s);
+        Se3::new(terms.rot, self.translation(&terms.tv)) * self.child_offset_inv
     }
 
-    /// `S` from the axes seen from M, the rotation values, `R` and the translation values.
-    fn write_subspace(
-        &self,
-        w: &[Vector3<f64>; 3],
-        v: &[FunctionValue; 3],
-        rot: &nalgebra::Matrix3<f64>,
-        tv: &[FunctionValue; 3],
-        s: &mut [Motion],
-    ) {
+    /// `S` from its terms.
+    fn write_subspace(&self, terms: &CoupledTerms, s: &mut [Motion]) {
+        let CoupledTerms { w, rot, v, tv } = terms;
         let rt = rot.transpose();
         for (c, col) in s.iter_mut().enumerate() {
             let mut m = Motion::zero();
@@ -202,8 +218,12 @@ impl CoupledJoint {
 
     /// `Ṡ(q, q̇) q̇` in the body frame.
     pub fn subspace_rate(&self, q: &[f64], qd: &[f64]) -> Motion {
-        let (r, v) = self.rotation_parts(q);
-        let (w, rot) = self.axes_in_m(&r);
+        self.subspace_rate_of(&self.terms(q), qd)
+    }
+
+    /// [`subspace_rate`](Self::subspace_rate) from the terms at q.
+    pub fn subspace_rate_of(&self, terms: &CoupledTerms, qd: &[f64]) -> Motion {
+        let CoupledTerms { w, rot, v, tv } = terms;
         let rt = rot.transpose();
         let th = [
             v[0].df * self.rotations[0].rate(qd),
@@ -212,8 +232,8 @@ impl CoupledJoint {
         ];
         let omega = w[0] * th[0] + w[1] * th[1] + w[2] * th[2];
         let (mut p_dot, mut p_curv) = (Vector3::zeros(), Vector3::zeros());
-        for t in &self.translations {
-            let (tv, rate) = (t.eval(q), t.rate(qd));
+        for (t, tv) in self.translations.iter().zip(tv) {
+            let rate = t.rate(qd);
             p_dot += t.axis * (tv.df * rate);
             p_curv += t.axis * (tv.ddf * rate * rate);
         }

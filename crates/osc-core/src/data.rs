@@ -1,6 +1,7 @@
 //! The workspace of one model: every buffer the algorithms write, allocated once.
 
 use crate::cholesky::TreeFactor;
+use crate::coupled_joint::CoupledTerms;
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion, Se3, Vector3};
 use nalgebra::{DMatrix, DVector};
@@ -29,6 +30,9 @@ pub struct Data {
     /// `[njoints]` `Ṡ q̇` of each joint in its body frame (zero for constant subspaces). Filled by
     /// `forward_kinematics_velocity`.
     pub c_local: Vec<Motion>,
+    /// `[njoints]` a coupled joint's terms of `S(q)` from the placements' pass, for `Ṡ q̇` in the
+    /// velocities' pass at the same q.
+    pub(crate) coupled_terms: Vec<CoupledTerms>,
     /// `[njoints]` spatial velocity of each body. Filled by `forward_kinematics_velocity`.
     pub o_v: Vec<Motion>,
     /// `[njoints]` spatial acceleration of each body when `v̇ = 0` (the velocity-product, or
@@ -79,6 +83,7 @@ impl Data {
             o_s: vec![Motion::zero(); nv],
             o_inertia: vec![Inertia::zero(); nj],
             c_local: vec![Motion::zero(); nj],
+            coupled_terms: vec![CoupledTerms::default(); nj],
             o_v: vec![Motion::zero(); nj],
             o_a_bias: vec![Motion::zero(); nj],
             o_a: vec![Motion::zero(); nj],

@@ -28,7 +28,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
-    update_velocities(model, data, q, v);
+    update_velocities(model, data, v);
     data.kinetic_energy = (1..model.njoints()).map(|i| data.o_inertia[i].kinetic_energy(&data.o_v[i])).sum();
     Ok(data.kinetic_energy)
 }

@@ -26,7 +26,7 @@ pub fn forward_dynamics<'d>(
     check::velocity(model, "tau", tau)?;
     check_external(model, fext)?;
     update_placements(model, data, q);
-    update_velocities(model, data, q, v);
+    update_velocities(model, data, v);
     update_mass_matrix(model, data);
     update_nonlinear_effects(model, data, fext);
     factorize_mass_matrix(model, data)?;

@@ -131,7 +131,7 @@ pub fn frame_bias_acceleration(
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
-    update_velocities(model, data, q, v);
+    update_velocities(model, data, v);
     get_frame_bias_acceleration(model, data, frame, reference)
 }
 

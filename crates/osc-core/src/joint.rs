@@ -8,7 +8,7 @@
 //! [`JointKind::has_constant_subspace`] and fill `S(q)` and `Ṡ q̇` in [`JointKind::update_subspace`] and [`JointKind::subspace_rate`],
 //! so the algorithms never special-case them.
 
-use crate::coupled_joint::CoupledJoint;
+use crate::coupled_joint::{CoupledJoint, CoupledTerms};
 use crate::spatial::{exp3, log3, skew, Matrix3, Motion, Se3, Vector3};
 use nalgebra::{Quaternion, UnitQuaternion};
 
@@ -103,13 +103,24 @@ impl JointKind {
         }
     }
 
-    /// [`transform`](Self::transform) and [`update_subspace`](Self::update_subspace) at once (a
-    /// coupled joint evaluates its functions and rotations once for both).
+    /// [`transform`](Self::transform) and [`update_subspace`](Self::update_subspace) at once; a
+    /// coupled joint evaluates its functions and rotations once for both and keeps them in
+    /// `terms` for [`subspace_rate_of`](Self::subspace_rate_of).
     #[inline]
-    pub fn transform_and_subspace(&self, q: &[f64], s: &mut [Motion]) -> Se3 {
+    pub fn transform_and_subspace(&self, q: &[f64], s: &mut [Motion], terms: &mut CoupledTerms) -> Se3 {
         match self {
-            JointKind::Coupled(c) => c.transform_and_subspace(q, s),
+            JointKind::Coupled(c) => c.transform_and_subspace(q, s, terms),
             _ => self.transform(q),
+        }
+    }
+
+    /// [`subspace_rate`](Self::subspace_rate) from the terms [`transform_and_subspace`](Self::transform_and_subspace)
+    /// kept at the same q.
+    #[inline]
+    pub fn subspace_rate_of(&self, terms: &CoupledTerms, qd: &[f64]) -> Motion {
+        match self {
+            JointKind::Coupled(c) => c.subspace_rate_of(terms, qd),
+            _ => Motion::zero(),
         }
     }
 

@@ -24,7 +24,7 @@ pub fn forward_kinematics_velocity(model: &Model, data: &mut Data, q: &[f64], v:
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
-    update_velocities(model, data, q, v);
+    update_velocities(model, data, v);
     Ok(())
 }
 
@@ -88,7 +88,7 @@ pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
             JointPath::General => {
                 let qi = &q[j.idx_q..j.idx_q + j.nq];
                 let dofs = iv..iv + j.nv;
-                let x_j = j.kind.transform_and_subspace(qi, &mut data.s_local[dofs.clone()]);
+                let x_j = j.kind.transform_and_subspace(qi, &mut data.s_local[dofs.clone()], &mut data.coupled_terms[i]);
                 trans += rot * x_j.trans;
                 rot *= x_j.rot;
                 let o_m_i = Se3::new(rot, trans);
@@ -107,7 +107,8 @@ pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
 
 /// Stage 2 (unchecked): `v_i = v_λ + S q̇`, and the acceleration at `v̇ = 0`,
 /// `a_i = a_λ + v_i × (S q̇) + oMi · (Ṡ q̇)` (world-frame derivative of `S` fixed in body i).
-pub(crate) fn update_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
+/// Runs after [`update_placements`] at the configuration (it reads the coupled joints' terms).
+pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: &[f64]) {
     for i in 1..model.njoints() {
         let j = &model.joints[i];
         let p = model.parents[i];
@@ -118,7 +119,8 @@ pub(crate) fn update_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[
         let o_v = data.o_v[p] + v_j;
         let mut a_bias = data.o_a_bias[p] + o_v.cross(&v_j);
         if model.has_variable_subspace && !j.kind.has_constant_subspace() {
-            let c = j.kind.subspace_rate(&q[j.idx_q..j.idx_q + j.nq], &v[j.idx_v..j.idx_v + j.nv]);
+            // The terms of the placements' pass at the same q.
+            let c = j.kind.subspace_rate_of(&data.coupled_terms[i], &v[j.idx_v..j.idx_v + j.nv]);
             data.c_local[i] = c;
             a_bias += data.o_m_i[i].act_motion(&c);
         }

@@ -28,7 +28,7 @@ pub fn rnea<'d>(
     check::velocity(model, "a", a)?;
     check_external(model, fext)?;
     update_placements(model, data, q);
-    update_velocities(model, data, q, v);
+    update_velocities(model, data, v);
     update_accelerations(model, data, a);
     body_forces(model, data, Accel::Full, fext);
     backward(model, data, |d| &mut d.tau);
@@ -41,7 +41,7 @@ pub fn nonlinear_effects<'d>(model: &Model, data: &'d mut Data, q: &[f64], v: &[
     check::configuration(model, q)?;
     check::velocity(model, "v", v)?;
     update_placements(model, data, q);
-    update_velocities(model, data, q, v);
+    update_velocities(model, data, v);
     update_nonlinear_effects(model, data, None);
     Ok(&data.nle)
 }
