@@ -277,12 +277,14 @@ impl TaskSpace {
             return Err(Error::WrongLength { what: "rows of out in transpose_mul (nv)", expected: nv, got: out.nrows() });
         }
         let (j, xb) = (blocks(&self.jacobian), blocks(x));
-        out.fill(0.0);
-        for (c, oc) in out.as_mut_slice().chunks_exact_mut(nv).enumerate() {
-            for (t, support) in self.support.iter().enumerate() {
-                let xc = &xb[c * nt + t];
-                for &r in support {
-                    oc[r] += dot6(&j[r * nt + t], xc);
+        let o = out.as_mut_slice();
+        o.fill(0.0);
+        // The J block is held while c runs (as in `null_space`): one 6-dot and a strided store.
+        for (t, support) in self.support.iter().enumerate() {
+            for &r in support {
+                let jr = j[r * nt + t];
+                for (o_rc, xc) in o[r..].iter_mut().step_by(nv).zip(xb[t..].iter().step_by(nt)) {
+                    *o_rc += dot6(&jr, xc);
                 }
             }
         }
