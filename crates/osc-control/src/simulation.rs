@@ -37,6 +37,7 @@ use crate::settings::JointTracking;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector6};
 use osc_contact::{ContactModel, ContactOutput, ContactState};
 use osc_core::spatial::{skew, Force};
+use osc_core::model::NO_DOF;
 use osc_core::{get_frame_placement, integrate, Data, FrameId, Model};
 
 /// Dofs that move a contact body but no foot frame (gait2392: the MTP joints), ascending.
@@ -128,9 +129,14 @@ pub struct Simulator {
     /// Per contact body, the change of its contact wrench over a step from the set points'
     /// motion with the belt (world axes, about the world origin).
     d_belt: Vec<Vector6<f64>>,
-    /// Contact bodies (joint indices) and the dofs that move each.
-    contact_joints: Vec<(usize, Vec<usize>)>,
-    ks: Vec<Vector6<f64>>,
+    /// Contact bodies (joint indices) and each one's last dof.
+    contact_joints: Vec<(usize, usize)>,
+    /// The dofs that move some contact body, ascending (each one's ancestors among them).
+    contact_dofs: Vec<usize>,
+    /// Per dof, the step's contact stiffness `dt² D_X + dt D_V` and right-hand side
+    /// `dt D_X V + d_belt` summed over the contact bodies it moves.
+    k_sub: Vec<Matrix6<f64>>,
+    dxv_sub: Vec<Vector6<f64>>,
     task_rate: Vec<f64>,
     joint_rate: Vec<f64>,
     /// Dofs that move a contact body but no foot frame (the toes' MTP joints).
@@ -184,19 +190,18 @@ impl Simulator {
         let mut joints: Vec<usize> = contact.points().iter().map(|p| p.joint).collect();
         joints.sort_unstable();
         joints.dedup();
-        let contact_joints: Vec<(usize, Vec<usize>)> = joints
+        let contact_joints: Vec<(usize, usize)> = joints
             .into_iter()
             .filter(|&j| j > 0)
             .map(|j| {
                 let jm = model.joint(j);
-                let last = jm.idx_v + jm.nv - 1;
-                let mut dofs: Vec<usize> = (jm.idx_v..=last).collect();
-                dofs.extend_from_slice(model.dof_ancestors(jm.idx_v));
-                dofs.sort_unstable();
-                dofs.dedup();
-                (j, dofs)
+                (j, jm.idx_v + jm.nv - 1)
             })
             .collect();
+        let mut contact_dofs: Vec<usize> =
+            contact_joints.iter().flat_map(|&(_, last)| std::iter::once(last).chain(model.dof_ancestors(last).iter().copied())).collect();
+        contact_dofs.sort_unstable();
+        contact_dofs.dedup();
         let distal_dofs = distal_dofs(model, &contact, controller.task().frames());
         let contact_state = contact.new_state(model, data)?;
         let contact_output = ContactOutput::new(&contact);
@@ -222,7 +227,9 @@ impl Simulator {
             d_v: vec![Matrix6::zeros(); model.njoints()],
             d_belt: vec![Vector6::zeros(); model.njoints()],
             contact_joints,
-            ks: vec![Vector6::zeros(); nv],
+            contact_dofs,
+            k_sub: vec![Matrix6::zeros(); nv],
+            dxv_sub: vec![Vector6::zeros(); nv],
             task_rate: vec![0.0; task_dim],
             joint_rate: vec![0.0; nv],
             distal_dofs,
@@ -391,10 +398,10 @@ impl Simulator {
     /// axes and point), from each point's law derivatives; the arm's change is kept in `D_X`,
     /// the application-point offset of the sphere law is neglected.
     fn linearise_contact(&mut self) {
-        for (j, _) in &self.contact_joints {
-            self.d_x[*j] = Matrix6::zeros();
-            self.d_v[*j] = Matrix6::zeros();
-            self.d_belt[*j] = Vector6::zeros();
+        for &(j, _) in &self.contact_joints {
+            self.d_x[j] = Matrix6::zeros();
+            self.d_v[j] = Matrix6::zeros();
+            self.d_belt[j] = Vector6::zeros();
         }
         let ground = self.contact.ground();
         let n = *ground.normal();
@@ -430,7 +437,7 @@ impl Simulator {
         for r in 0..nv {
             self.rhs[r] = self.controller.tau[r] + self.contact_output.tau[r] - data.nle[r] + self.ctrl_rhs[r];
         }
-        self.assemble_contact(data);
+        self.assemble_contact(model, data);
         Ok(())
     }
 
@@ -474,12 +481,12 @@ impl Simulator {
         };
         // Y, and u = (ΛJ or J̄ᵀ) joint_rate for the right-hand side's `N_M joint_rate = ... − Jᵀ u`.
         self.task_mix.fill(0.0);
-        for c in 0..nv {
+        for (c, y) in self.task_y.as_mut_slice().chunks_exact_mut(m).enumerate() {
             let g = dt * jkv[c] + dt * dt * jkp[c];
-            let src = if decoupled(c) { &self.lj } else { jbar_t };
-            for b in 0..m {
-                self.task_y[(b, c)] = ckv * self.lj[(b, c)] - g * src[(b, c)];
-                self.task_mix[b] += src[(b, c)] * self.joint_rate[c];
+            let src = column(if decoupled(c) { &self.lj } else { jbar_t }, c);
+            for (b, (y_b, lj_b)) in y.iter_mut().zip(column(&self.lj, c)).enumerate() {
+                *y_b = ckv * lj_b - g * src[b];
+                self.task_mix[b] += src[b] * self.joint_rate[c];
             }
         }
         task.transpose_mul(&self.task_y, &mut self.ctrl_matrix)?;
@@ -495,8 +502,8 @@ impl Simulator {
         }
         for r in 0..nv {
             let mut f = if decoupled(r) { 0.0 } else { self.joint_rate[r] };
-            for b in 0..m {
-                f += self.lj[(b, r)] * self.task_rate[b] - j[(b, r)] * self.task_mix[b];
+            for ((lj_b, j_b), (rate, mix)) in column(&self.lj, r).iter().zip(column(j, r)).zip(self.task_rate.iter().zip(&self.task_mix)) {
+                f += lj_b * rate - j_b * mix;
             }
             for c in (0..nv).filter(|&c| decoupled(c)) {
                 f += data.mass_matrix[(r, c)] * self.joint_rate[c];
@@ -506,32 +513,57 @@ impl Simulator {
         Ok(())
     }
 
-    /// The contact's part of the step (under [`ExpectedWrench::Measured`]).
-    fn assemble_contact(&mut self, data: &Data) {
-        let dt = self.settings.dt;
-        let a_mat = self.lu.matrix_mut();
-        // Contact: −Σ_b J_bᵀ (dt² D_X + dt D_V) J_b, and dt J_bᵀ D_X V_b on the right.
+    /// The contact's part of the step (under [`ExpectedWrench::Measured`]):
+    /// `−Σ_b J_bᵀ (dt² D_X + dt D_V) J_b` and `dt J_bᵀ D_X V_b` on the right. Entry (a, c) of
+    /// the sum has the bodies that both dofs move; where a is an ancestor of c those are the ones
+    /// c moves, so with each dof's sum over the bodies it moves (`k_sub`, gathered from the
+    /// leaves) every pair of dofs on a path is formed once instead of once per body.
+    fn assemble_contact(&mut self, model: &Model, data: &Data) {
         // With the model's wrench fed forward the closed loop does not depend on the contact: its
-        // compensation, like the controller's feedback, is taken at the step's end, and the contact's
-        // stiffness cancels from the step matrix.
+        // compensation, like the controller's feedback, is taken at the step's end, and the
+        // contact's stiffness cancels from the step matrix.
         if self.expected_wrench == ExpectedWrench::Model {
             return;
         }
-        for (jb, dofs) in &self.contact_joints {
-            let k = self.d_x[*jb] * (dt * dt) + self.d_v[*jb] * dt;
-            let dxv = self.d_x[*jb] * data.o_v[*jb].to_vector() * dt + self.d_belt[*jb];
-            for &b in dofs {
-                self.ks[b] = k * data.o_s[b].to_vector();
+        let dt = self.settings.dt;
+        for &c in &self.contact_dofs {
+            self.k_sub[c] = Matrix6::zeros();
+            self.dxv_sub[c] = Vector6::zeros();
+        }
+        for &(jb, last) in &self.contact_joints {
+            self.k_sub[last] += self.d_x[jb] * (dt * dt) + self.d_v[jb] * dt;
+            self.dxv_sub[last] += self.d_x[jb] * data.o_v[jb].to_vector() * dt + self.d_belt[jb];
+        }
+        // Towards the root (a parent dof has the lower index).
+        let parents = model.dof_parents();
+        for &c in self.contact_dofs.iter().rev() {
+            let p = parents[c];
+            if p != NO_DOF {
+                let (k, d) = (self.k_sub[c], self.dxv_sub[c]);
+                self.k_sub[p] += k;
+                self.dxv_sub[p] += d;
             }
-            for &a in dofs {
-                let sa6 = data.o_s[a].to_vector();
-                for &b in dofs {
-                    a_mat[(a, b)] -= sa6.dot(&self.ks[b]);
-                }
-                self.rhs[a] += sa6.dot(&dxv);
+        }
+        let a_mat = self.lu.matrix_mut();
+        for &c in &self.contact_dofs {
+            let sc = data.o_s[c].to_vector();
+            let k = &self.k_sub[c];
+            let (ks, kts) = (k * sc, k.tr_mul(&sc));
+            a_mat[(c, c)] -= sc.dot(&ks);
+            self.rhs[c] += sc.dot(&self.dxv_sub[c]);
+            for &a in model.dof_ancestors(c) {
+                let sa = data.o_s[a].to_vector();
+                a_mat[(a, c)] -= sa.dot(&ks);
+                a_mat[(c, a)] -= kts.dot(&sa);
             }
         }
     }
+}
+
+/// Column `c` of a column-major matrix as a slice.
+fn column(x: &DMatrix<f64>, c: usize) -> &[f64] {
+    let m = x.nrows();
+    &x.as_slice()[c * m..(c + 1) * m]
 }
 
 /// Adds a point's part of its body's wrench derivative: with `G = [1, −[x]×]` (the point's
