@@ -37,6 +37,7 @@ use crate::settings::JointTracking;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector6};
 use osc_contact::{ContactModel, ContactOutput, ContactState};
 use osc_core::spatial::{skew, Force};
+use osc_core::model::NO_DOF;
 use osc_core::{get_frame_placement, integrate, Data, FrameId, Model};
 
 /// Dofs that move a contact body but no foot frame (gait2392: the MTP joints), ascending.
@@ -109,8 +110,12 @@ pub struct Simulator {
     rhs: Vec<f64>,
     scratch: Vec<f64>,
     step_q: Vec<f64>,
-    jtlj: DMatrix<f64>,
+    /// `m × nv`: ΛJ, and the controller's step matrix before its product with Jᵀ (see
+    /// [`Simulator::assemble_controller`]).
     lj: DMatrix<f64>,
+    task_y: DMatrix<f64>,
+    /// `[m]` the joint feedback's rate through the task space.
+    task_mix: Vec<f64>,
     /// The controller's part of the step matrix (`−dt ∂τ/∂v − dt² ∂τ/∂q`) and of its right-hand
     /// side, for [`Simulator::applied`].
     ctrl_matrix: DMatrix<f64>,
@@ -124,9 +129,14 @@ pub struct Simulator {
     /// Per contact body, the change of its contact wrench over a step from the set points'
     /// motion with the belt (world axes, about the world origin).
     d_belt: Vec<Vector6<f64>>,
-    /// Contact bodies (joint indices) and the dofs that move each.
-    contact_joints: Vec<(usize, Vec<usize>)>,
-    ks: Vec<Vector6<f64>>,
+    /// Contact bodies (joint indices) and each one's last dof.
+    contact_joints: Vec<(usize, usize)>,
+    /// The dofs that move some contact body, ascending (each one's ancestors among them).
+    contact_dofs: Vec<usize>,
+    /// Per dof, the step's contact stiffness `dt² D_X + dt D_V` and right-hand side
+    /// `dt D_X V + d_belt` summed over the contact bodies it moves.
+    k_sub: Vec<Matrix6<f64>>,
+    dxv_sub: Vec<Vector6<f64>>,
     task_rate: Vec<f64>,
     joint_rate: Vec<f64>,
     /// Dofs that move a contact body but no foot frame (the toes' MTP joints).
@@ -180,19 +190,18 @@ impl Simulator {
         let mut joints: Vec<usize> = contact.points().iter().map(|p| p.joint).collect();
         joints.sort_unstable();
         joints.dedup();
-        let contact_joints: Vec<(usize, Vec<usize>)> = joints
+        let contact_joints: Vec<(usize, usize)> = joints
             .into_iter()
             .filter(|&j| j > 0)
             .map(|j| {
                 let jm = model.joint(j);
-                let last = jm.idx_v + jm.nv - 1;
-                let mut dofs: Vec<usize> = (jm.idx_v..=last).collect();
-                dofs.extend_from_slice(model.dof_ancestors(jm.idx_v));
-                dofs.sort_unstable();
-                dofs.dedup();
-                (j, dofs)
+                (j, jm.idx_v + jm.nv - 1)
             })
             .collect();
+        let mut contact_dofs: Vec<usize> =
+            contact_joints.iter().flat_map(|&(_, last)| std::iter::once(last).chain(model.dof_ancestors(last).iter().copied())).collect();
+        contact_dofs.sort_unstable();
+        contact_dofs.dedup();
         let distal_dofs = distal_dofs(model, &contact, controller.task().frames());
         let contact_state = contact.new_state(model, data)?;
         let contact_output = ContactOutput::new(&contact);
@@ -208,8 +217,9 @@ impl Simulator {
             rhs: vec![0.0; nv],
             scratch: vec![0.0; nv],
             step_q: vec![0.0; model.nq()],
-            jtlj: DMatrix::zeros(nv, nv),
             lj: DMatrix::zeros(task_dim, nv),
+            task_y: DMatrix::zeros(task_dim, nv),
+            task_mix: vec![0.0; task_dim],
             ctrl_matrix: DMatrix::zeros(nv, nv),
             ctrl_rhs: vec![0.0; nv],
             applied: DVector::zeros(nv),
@@ -217,7 +227,9 @@ impl Simulator {
             d_v: vec![Matrix6::zeros(); model.njoints()],
             d_belt: vec![Vector6::zeros(); model.njoints()],
             contact_joints,
-            ks: vec![Vector6::zeros(); nv],
+            contact_dofs,
+            k_sub: vec![Matrix6::zeros(); nv],
+            dxv_sub: vec![Vector6::zeros(); nv],
             task_rate: vec![0.0; task_dim],
             joint_rate: vec![0.0; nv],
             distal_dofs,
@@ -272,7 +284,7 @@ impl Simulator {
         if self.expected_wrench == ExpectedWrench::Measured {
             self.linearise_contact();
         }
-        self.assemble(model, data, v, reference);
+        self.assemble(model, data, v, reference)?;
         self.pivot_ratio = self.lu.factorize();
         if self.pivot_ratio == 0.0 {
             return Err(ControlError::Diverged { time: t, cause: "the step matrix is singular".into() });
@@ -386,10 +398,10 @@ impl Simulator {
     /// axes and point), from each point's law derivatives; the arm's change is kept in `D_X`,
     /// the application-point offset of the sphere law is neglected.
     fn linearise_contact(&mut self) {
-        for (j, _) in &self.contact_joints {
-            self.d_x[*j] = Matrix6::zeros();
-            self.d_v[*j] = Matrix6::zeros();
-            self.d_belt[*j] = Vector6::zeros();
+        for &(j, _) in &self.contact_joints {
+            self.d_x[j] = Matrix6::zeros();
+            self.d_v[j] = Matrix6::zeros();
+            self.d_belt[j] = Vector6::zeros();
         }
         let ground = self.contact.ground();
         let n = *ground.normal();
@@ -405,20 +417,8 @@ impl Simulator {
             let a_u = n * (jac.dn_dhdot * n.transpose()) + jac.dt_dhdot * n.transpose() + jac.dt_dslip * p;
             let x = pc.position;
             let xs = skew(&x);
-            // G = [1, −[x]×]: a point's displacement (velocity) from the body's spatial one.
-            let mut g = nalgebra::Matrix3x6::zeros();
-            g.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
-            g.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-xs));
-            let fs = skew(&pc.force_world);
-            let (bx, bu) = (a_x * g, a_u * g);
-            let dx = &mut self.d_x[pt.joint];
-            { let mut blk = dx.fixed_view_mut::<3, 6>(0, 0); blk += bx; }
-            let arm = xs * bx - fs * g;
-            { let mut blk = dx.fixed_view_mut::<3, 6>(3, 0); blk += arm; }
-            let dv = &mut self.d_v[pt.joint];
-            { let mut blk = dv.fixed_view_mut::<3, 6>(0, 0); blk += bu; }
-            let arm_u = xs * bu;
-            { let mut blk = dv.fixed_view_mut::<3, 6>(3, 0); blk += arm_u; }
+            add_point_derivative(&mut self.d_x[pt.joint], &a_x, &xs, &skew(&pc.force_world));
+            add_point_derivative(&mut self.d_v[pt.joint], &a_u, &xs, &Matrix3::zeros());
             let f_belt = -(jac.dt_dpos * belt_step);
             let db = &mut self.d_belt[pt.joint];
             { let mut blk = db.fixed_rows_mut::<3>(0); blk += f_belt; }
@@ -427,21 +427,36 @@ impl Simulator {
     }
 
     /// The step matrix into the LU workspace and the right-hand side into `rhs`.
-    fn assemble(&mut self, model: &Model, data: &Data, v: &[f64], reference: &StepReference) {
+    fn assemble(&mut self, model: &Model, data: &Data, v: &[f64], reference: &StepReference) -> Result<(), ControlError> {
+        self.assemble_controller(model, data, v, reference)?;
+        let nv = model.nv();
+        let a_mat = self.lu.matrix_mut();
+        for ((a, mm), ctrl) in a_mat.as_mut_slice().iter_mut().zip(data.mass_matrix.as_slice()).zip(self.ctrl_matrix.as_slice()) {
+            *a = mm + ctrl;
+        }
+        for r in 0..nv {
+            self.rhs[r] = self.controller.tau[r] + self.contact_output.tau[r] - data.nle[r] + self.ctrl_rhs[r];
+        }
+        self.assemble_contact(model, data);
+        Ok(())
+    }
+
+    /// The controller's part of the step: `ctrl_matrix = ckv JᵀΛJ + N_M diag(g)` with
+    /// `ckv = dt Kv + dt² Kp`, `g = dt Kv_j + dt² Kp_j` per dof and the joint tracking's stiffness
+    /// `N_M` = N (PD) or N M = M − JᵀΛJ (decoupled), column by column; `ctrl_rhs` its feedback
+    /// against the reference's motion over the step. With `N = 1 − Jᵀ J̄ᵀ` both terms share one
+    /// product with Jᵀ: `ctrl_matrix = Jᵀ Y + diag(g)` (or `+ M diag(g)`) with
+    /// `Y = ckv ΛJ − (J̄ᵀ or ΛJ) diag(g)`, O(m·|support|·nv) where the two forms cost O(m·nv²) each.
+    fn assemble_controller(&mut self, model: &Model, data: &Data, v: &[f64], reference: &StepReference) -> Result<(), ControlError> {
         let dt = self.settings.dt;
         let nv = model.nv();
-        let s = self.controller.settings().clone();
+        let s = self.controller.settings();
+        let (ckv, ckp, tracking) = (dt * s.foot_kv + dt * dt * s.foot_kp, dt * s.foot_kp, s.joint_tracking);
+        let foot_kv = s.foot_kv;
         let task = self.controller.task();
         let (j, lambda, jbar_t) = (&task.jacobian, &task.lambda, &task.jbar_t);
         let m = j.nrows();
-        // JᵀΛJ (symmetric): ΛJ first.
         self.lj.gemm(1.0, lambda, j, 0.0);
-        self.jtlj.gemm_tr(1.0, j, &self.lj, 0.0);
-        let jtlj = &self.jtlj;
-        let a_mat = self.lu.matrix_mut();
-        let (ckv, ckp) = (dt * s.foot_kv + dt * dt * s.foot_kp, dt * s.foot_kp);
-        let tau = &self.controller.tau;
-        let tau_c = &self.contact_output.tau;
         // The feedback evaluated at the step's end against the reference at the step's end:
         // dt Kp (V_ref − V) + dt Kv a_ref in task space (mapped by JᵀΛ), the same with the joint
         // reference; without the reference's motion over the step the loop would lag it by V dt.
@@ -450,7 +465,7 @@ impl Simulator {
             for r in 0..6 {
                 let row = 6 * t + r;
                 let jv: f64 = (0..nv).map(|k| j[(row, k)] * v[k]).sum();
-                self.task_rate[row] = ckp * (vr[r] - jv) + dt * s.foot_kv * ar[r];
+                self.task_rate[row] = ckp * (vr[r] - jv) + dt * foot_kv * ar[r];
             }
         }
         let (jkp, jkv) = self.controller.joint_gains();
@@ -458,57 +473,109 @@ impl Simulator {
         for k in 0..nv {
             self.joint_rate[k] = dt * jkp[k] * (reference.v[k] - v[k]) + dt * jkv[k] * reference.a[k];
         }
-        for r in 0..nv {
-            let mut ctrl_rhs = 0.0;
-            for b in 0..m {
-                ctrl_rhs += self.lj[(b, r)] * self.task_rate[b];
+        // Whether dof c's joint-tracking column is N M (decoupled) or N.
+        let decoupled = |c: usize| match tracking {
+            JointTracking::Pd => false,
+            JointTracking::Decoupled => true,
+            JointTracking::DecoupledRoot => root.contains(&c),
+        };
+        // Y, and u = (ΛJ or J̄ᵀ) joint_rate for the right-hand side's `N_M joint_rate = ... − Jᵀ u`.
+        self.task_mix.fill(0.0);
+        for (c, y) in self.task_y.as_mut_slice().chunks_exact_mut(m).enumerate() {
+            let g = dt * jkv[c] + dt * dt * jkp[c];
+            let src = column(if decoupled(c) { &self.lj } else { jbar_t }, c);
+            for (b, (y_b, lj_b)) in y.iter_mut().zip(column(&self.lj, c)).enumerate() {
+                *y_b = ckv * lj_b - g * src[b];
+                self.task_mix[b] += src[b] * self.joint_rate[c];
             }
-            for c in 0..nv {
-                let mm = data.mass_matrix[(r, c)];
-                // The joint tracking's stiffness: N (PD) or N M = M − JᵀΛJ (decoupled).
-                let decoupled = match s.joint_tracking {
-                    JointTracking::Pd => false,
-                    JointTracking::Decoupled => true,
-                    JointTracking::DecoupledRoot => root.contains(&c),
-                };
-                let nj = if decoupled {
-                    mm - jtlj[(r, c)]
-                } else {
-                    let mut jt_jbar = 0.0;
-                    for b in 0..m {
-                        jt_jbar += j[(b, r)] * jbar_t[(b, c)];
-                    }
-                    (if r == c { 1.0 } else { 0.0 }) - jt_jbar
-                };
-                let ctrl = ckv * jtlj[(r, c)] + (dt * jkv[c] + dt * dt * jkp[c]) * nj;
-                self.ctrl_matrix[(r, c)] = ctrl;
-                a_mat[(r, c)] = mm + ctrl;
-                ctrl_rhs += nj * self.joint_rate[c];
-            }
-            self.ctrl_rhs[r] = ctrl_rhs;
-            self.rhs[r] = tau[r] + tau_c[r] - data.nle[r] + ctrl_rhs;
         }
-        // Contact: −Σ_b J_bᵀ (dt² D_X + dt D_V) J_b, and dt J_bᵀ D_X V_b on the right.
+        task.transpose_mul(&self.task_y, &mut self.ctrl_matrix)?;
+        for c in 0..nv {
+            let g = dt * jkv[c] + dt * dt * jkp[c];
+            if decoupled(c) {
+                for r in 0..nv {
+                    self.ctrl_matrix[(r, c)] += g * data.mass_matrix[(r, c)];
+                }
+            } else {
+                self.ctrl_matrix[(c, c)] += g;
+            }
+        }
+        for r in 0..nv {
+            let mut f = if decoupled(r) { 0.0 } else { self.joint_rate[r] };
+            for ((lj_b, j_b), (rate, mix)) in column(&self.lj, r).iter().zip(column(j, r)).zip(self.task_rate.iter().zip(&self.task_mix)) {
+                f += lj_b * rate - j_b * mix;
+            }
+            for c in (0..nv).filter(|&c| decoupled(c)) {
+                f += data.mass_matrix[(r, c)] * self.joint_rate[c];
+            }
+            self.ctrl_rhs[r] = f;
+        }
+        Ok(())
+    }
+
+    /// The contact's part of the step (under [`ExpectedWrench::Measured`]):
+    /// `−Σ_b J_bᵀ (dt² D_X + dt D_V) J_b` and `dt J_bᵀ D_X V_b` on the right. Entry (a, c) of
+    /// the sum has the bodies that both dofs move; where a is an ancestor of c those are the ones
+    /// c moves, so with each dof's sum over the bodies it moves (`k_sub`, gathered from the
+    /// leaves) every pair of dofs on a path is formed once instead of once per body.
+    fn assemble_contact(&mut self, model: &Model, data: &Data) {
         // With the model's wrench fed forward the closed loop does not depend on the contact: its
-        // compensation, like the feedback above, is taken at the step's end, and the contact's
-        // stiffness cancels from the step matrix.
+        // compensation, like the controller's feedback, is taken at the step's end, and the
+        // contact's stiffness cancels from the step matrix.
         if self.expected_wrench == ExpectedWrench::Model {
             return;
         }
-        for (jb, dofs) in &self.contact_joints {
-            let k = self.d_x[*jb] * (dt * dt) + self.d_v[*jb] * dt;
-            let dxv = self.d_x[*jb] * data.o_v[*jb].to_vector() * dt + self.d_belt[*jb];
-            for &b in dofs {
-                self.ks[b] = k * data.o_s[b].to_vector();
-            }
-            for &a in dofs {
-                let sa6 = data.o_s[a].to_vector();
-                for &b in dofs {
-                    a_mat[(a, b)] -= sa6.dot(&self.ks[b]);
-                }
-                self.rhs[a] += sa6.dot(&dxv);
+        let dt = self.settings.dt;
+        for &c in &self.contact_dofs {
+            self.k_sub[c] = Matrix6::zeros();
+            self.dxv_sub[c] = Vector6::zeros();
+        }
+        for &(jb, last) in &self.contact_joints {
+            self.k_sub[last] += self.d_x[jb] * (dt * dt) + self.d_v[jb] * dt;
+            self.dxv_sub[last] += self.d_x[jb] * data.o_v[jb].to_vector() * dt + self.d_belt[jb];
+        }
+        // Towards the root (a parent dof has the lower index).
+        let parents = model.dof_parents();
+        for &c in self.contact_dofs.iter().rev() {
+            let p = parents[c];
+            if p != NO_DOF {
+                let (k, d) = (self.k_sub[c], self.dxv_sub[c]);
+                self.k_sub[p] += k;
+                self.dxv_sub[p] += d;
             }
         }
+        let a_mat = self.lu.matrix_mut();
+        for &c in &self.contact_dofs {
+            let sc = data.o_s[c].to_vector();
+            let k = &self.k_sub[c];
+            let (ks, kts) = (k * sc, k.tr_mul(&sc));
+            a_mat[(c, c)] -= sc.dot(&ks);
+            self.rhs[c] += sc.dot(&self.dxv_sub[c]);
+            for &a in model.dof_ancestors(c) {
+                let sa = data.o_s[a].to_vector();
+                a_mat[(a, c)] -= sa.dot(&ks);
+                a_mat[(c, a)] -= kts.dot(&sa);
+            }
+        }
+    }
+}
+
+/// Column `c` of a column-major matrix as a slice.
+fn column(x: &DMatrix<f64>, c: usize) -> &[f64] {
+    let m = x.nrows();
+    &x.as_slice()[c * m..(c + 1) * m]
+}
+
+/// Adds a point's part of its body's wrench derivative: with `G = [1, −[x]×]` (the point's
+/// displacement from the body's spatial one) the force rows `A G` and the moment rows
+/// `[x]× A G − [f]× G` (the arm's change), by 3 × 3 blocks: `[A, −A[x]×; [x]×A − [f]×,
+/// ([f]× − [x]×A)[x]×]`.
+fn add_point_derivative(d: &mut Matrix6<f64>, a: &Matrix3<f64>, xs: &Matrix3<f64>, fs: &Matrix3<f64>) {
+    let xa = xs * a - fs;
+    let blocks = [(0, 0, *a), (0, 3, -(a * xs)), (3, 0, xa), (3, 3, -(xa * xs))];
+    for (r, c, b) in blocks {
+        let mut blk = d.fixed_view_mut::<3, 3>(r, c);
+        blk += b;
     }
 }
 
