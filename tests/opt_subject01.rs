@@ -309,8 +309,9 @@ fn subject01_meets_the_issue_thresholds() {
     }
 }
 
-/// Levelling a sole keeps its pairs' lifts: at the foot-flat pose each point of a layout with a
-/// lifted heel-back pair and toe pair sits its lift above where the flat layout's point sits.
+/// Levelling a sole keeps its pairs' lifts and bodies: at the foot-flat pose each point of a
+/// layout with a lifted heel-back pair and toe pair sits its lift above where the flat layout's
+/// point sits, and the toes pair is still on the toes.
 #[test]
 fn levelled_soles_keep_the_lift_of_their_pairs() {
     let Some(dir) = shared_dir().map(|d| d.join("data/opensim-gait2392")) else { return };
@@ -329,7 +330,12 @@ fn levelled_soles_keep_the_lift_of_their_pairs() {
     let l = 0.183643f64.hypot(0.00110925); // subject01's heel-to-MTP length along the sole
     let feet = |pairs| {
         let settings = Settings::builder().sole_pairs(pairs).build().unwrap();
-        opensim_contact_levelled(model, &settings, ground, &flat_poses).unwrap().1
+        let (contact, feet) = opensim_contact_levelled(model, &settings, ground, &flat_poses).unwrap();
+        // The toes pair stays on the toes, so that the MTP carries its load in a simulation.
+        let frames: Vec<&str> = contact.points().iter().map(|p| p.frame.as_str()).collect();
+        assert_eq!(&frames[..8], [["calcn_r"; 6].as_slice(), &["toes_r"; 2]].concat().as_slice());
+        assert_eq!(&frames[8..], [["calcn_l"; 6].as_slice(), &["toes_l"; 2]].concat().as_slice());
+        feet
     };
     for (f, (a, b)) in feet(lifted).iter().zip(&feet(flat)).enumerate() {
         for (k, (pa, pb)) in a.points().iter().zip(b.points()).enumerate() {

@@ -33,7 +33,7 @@ fn grf_settings() -> TrackSettingsBuilder {
 /// OSC_ROOT_KP=<the pelvis dofs' Kp, s⁻² for the decoupled variants>, OSC_ROTATION_WEIGHT=<the
 /// optimal feet's rotation weight, 1/rad²>, OSC_CUTOFF=<the foot reference's smoothing cutoff, Hz>,
 /// OSC_SOLE=<16 numbers: (forward, lateral, half width, lift) of the four sole pairs>,
-/// OSC_STANCE=<the stance threshold, N>.
+/// OSC_STANCE=<the stance threshold, N>, OSC_LEVEL=1 (levelled soles).
 fn explored() -> TrackSettingsBuilder {
     let env = |k: &str| std::env::var(k).ok();
     let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
@@ -41,6 +41,9 @@ fn explored() -> TrackSettingsBuilder {
     let rotation_weight = env("OSC_ROTATION_WEIGHT").and_then(|s| s.parse::<f64>().ok());
     let cutoff = env("OSC_CUTOFF").and_then(|s| s.parse::<f64>().ok());
     let sole = env("OSC_SOLE").map(|s| s.split(',').map(|x| x.trim().parse::<f64>().unwrap()).collect::<Vec<_>>());
+    if env("OSC_LEVEL").is_some() {
+        builder = builder.level_soles(true);
+    }
     let stance = env("OSC_STANCE").and_then(|s| s.parse::<f64>().ok());
     if rotation_weight.is_some() || cutoff.is_some() || sole.is_some() || stance.is_some() {
         let d = osc::opt::Settings::default();
@@ -169,6 +172,22 @@ fn subject01_defaults_track_the_feet_and_the_knee_and_ankle_torques() {
     for c in ["knee_angle_r", "ankle_angle_r", "knee_angle_l", "ankle_angle_l"] {
         let x = value(m, "torque_correlation_vs_id", c);
         assert!(x >= 0.9, "{c}: torque correlation with ID {x}");
+    }
+}
+
+/// Levelled soles (`level_soles`): the run records it, and the left foot, whose IK holds the
+/// subtalar at 15° (the unlevelled sole rolled ≈12° in its foot-flat), gets closer to the measured
+/// GRF than with the default soles (5.5 % BW).
+#[test]
+fn subject01_with_levelled_soles() {
+    let Some(r) = run(defaults().level_soles(true)) else { return };
+    let m = &r.metrics;
+    assert_eq!(m["settings"]["level_soles"], serde_json::json!(true));
+    let g = value(m, "grf_force_rms_percent_bw", "calcn_l");
+    assert!(g < 4.5, "calcn_l: GRF force RMS error {g} % BW with levelled soles");
+    for foot in ["calcn_r", "calcn_l"] {
+        let (p, o) = (value(m, "foot_position_rms_mm", foot), value(m, "foot_orientation_rms_deg", foot));
+        assert!(p <= 2.0 && o <= 1.0, "{foot}: foot tracking {p} mm, {o}°");
     }
 }
 

@@ -17,6 +17,7 @@ pub mod as_measured;
 pub mod controller;
 pub mod dense_lu;
 pub mod error;
+pub mod foot_flat;
 pub mod initial_state;
 pub mod metrics;
 pub mod optimal_feet;

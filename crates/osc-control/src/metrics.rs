@@ -300,7 +300,11 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
         "settings".into(),
         json!({"contact_law": o.law.name(), "sample_rate_hz": o.sample_rate, "substeps": settings.substeps,
                "dt_s": settings.dt(), "belt_velocity_m_s": [o.belt_velocity.x, o.belt_velocity.y, o.belt_velocity.z],
-               "sole_depth_m": o.sole_depth, "lowpass_hz": settings.lowpass_hz,
+               "sole_depth_m": o.sole_depth, "level_soles": settings.level_soles,
+               "sole_pairs": o.sole_pairs.iter()
+                   .map(|p| json!({"forward": p.forward, "lateral": p.lateral, "half_width": p.half_width, "lift": p.lift, "on_toes": p.on_toes}))
+                   .collect::<Vec<_>>(),
+               "stance_threshold_n": settings.stance_threshold, "lowpass_hz": settings.lowpass_hz,
                "foot_kp": settings.controller.foot_kp, "foot_kv": settings.controller.foot_kv,
                "joint_kp": settings.controller.joint_kp, "joint_kv": settings.controller.joint_kv,
                "joint_tracking": format!("{:?}", settings.controller.joint_tracking),

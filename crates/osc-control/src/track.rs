@@ -19,7 +19,8 @@ use osc_io::coordinate_splines::CoordinateSplines;
 use osc_io::inverse_dynamics::{inverse_dynamics_of, AppliedLoads};
 use osc_io::osim::OsimModel;
 use osc_io::table::Table;
-use osc_opt::{differentiate, measurement_of, opensim_contact, FootTrajectorySolver, OpenSimFoot, SampleStatus};
+use crate::foot_flat::foot_flat_poses;
+use osc_opt::{differentiate, measurement_of, opensim_contact, opensim_contact_levelled, FootTrajectorySolver, OpenSimFoot, SampleStatus};
 use std::time::Instant;
 
 fn bad(msg: String) -> ControlError {
@@ -58,6 +59,12 @@ pub fn track(
     let (contact, rigid_feet) = opensim_contact(model, opt, ground)?;
     let (grf, foot_specs) = foot_columns(loads, &contact)?;
     let measurement = measurement_of(model, &coordinates.splines, &grf, &foot_specs, (s0, a1), opt)?;
+    let (contact, rigid_feet) = if settings.level_soles {
+        let flat: Vec<Se3> = foot_flat_poses(&measurement, &up)?.into_iter().map(|(_, x)| x).collect();
+        opensim_contact_levelled(model, opt, ground, &flat)?
+    } else {
+        (contact, rigid_feet)
+    };
     wall.measured_feet = t.elapsed().as_secs_f64();
 
     // Optimal feet.

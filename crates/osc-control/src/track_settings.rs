@@ -33,6 +33,14 @@ pub struct TrackSettings {
     /// Height of the walking surface along −g \[m\]; `None`: the median height of the measured
     /// COP while loaded.
     pub ground_height: Option<f64>,
+    /// Level the soles to the measured kinematics: each foot's layout re-levelled so that it lies
+    /// flat on the ground at the foot's foot-flat instant ([`crate::foot_flat`],
+    /// [`osc_opt::opensim_contact_levelled`]), for the optimal feet and the simulation alike.
+    /// Default off. Subject01 (IK holds subtalar_l at 15°, which rolls the default sole ≈12° in
+    /// the left foot-flat): left GRF error 5.5 → 3.5 % BW, hip_rotation_l 4.0 → 2.6° RMS, but
+    /// subtalar_l 5.8 → 6.5°, right sliding 9.6 → 11.5 mm and residual force peaks 1.1 → 1.9 kN
+    /// (BENCHMARKS.md).
+    pub level_soles: bool,
     /// Simulated time before the analysed range \[s\].
     pub settle_time: f64,
     /// A foot is in stance while its measured normal force exceeds this \[N\] (gait events).
@@ -81,6 +89,7 @@ impl Default for TrackSettings {
             substeps: 1,
             lowpass_hz: Some(6.0),
             ground_height: None,
+            level_soles: false,
             settle_time: 0.1,
             stance_threshold: 20.0,
             loaded_point_threshold: 10.0,
@@ -156,6 +165,10 @@ impl TrackSettingsBuilder {
     }
     pub fn ground_height(mut self, h: Option<f64>) -> Self {
         self.s.ground_height = h;
+        self
+    }
+    pub fn level_soles(mut self, on: bool) -> Self {
+        self.s.level_soles = on;
         self
     }
     pub fn settle_time(mut self, t: f64) -> Self {

@@ -58,9 +58,10 @@ pub fn opensim_contact(model: &Model, settings: &Settings, ground: Ground) -> Re
     Ok((contact, feet))
 }
 
-/// As [`opensim_contact`], but each foot's 8 points re-levelled on its body (`calcn_*`, rigid MTP)
-/// so that they lie on a plane parallel to the ground, `settings.sole_depth` below the origin,
-/// when the foot is at `flat[f]` (a measured foot-flat pose of foot `f`). This calibrates the sole
+/// As [`opensim_contact`], but each foot's 8 points re-levelled (in the heel frame, the MTP at its
+/// neutral angle) so that they lie on a plane parallel to the ground, `settings.sole_depth` below
+/// the origin (each pair its lift above it), when the foot is at `flat[f]` (a measured foot-flat
+/// pose of foot `f`); the toes points stay on the toes body. This calibrates the sole
 /// to the measured kinematics: subject01's IK holds subtalar_l at 15°, which rolls the default
 /// layout's sole plane ≈12° against the belt in the left foot's foot-flat.
 pub fn opensim_contact_levelled(
@@ -99,9 +100,14 @@ pub fn opensim_contact_levelled(
             .map(|p| {
                 let b = h_m_o.transform_point(&data.o_m_i[p.joint].transform_point(&p.local));
                 let b = b - up * (up.dot(&b) + settings.sole_depth - lift - up0.dot(&b));
-                PointSpec::new(heel, [b.x, b.y, b.z])
+                // Back in the frame the layout put it in (the toes' for the toes pair), at the
+                // neutral pose, so that the MTP still carries the toes' load.
+                let frame = model.frame_id(&p.frame).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+                let o_m_f = get_frame_placement(model, &data, frame).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+                let x = o_m_f.inverse().transform_point(&o_m_h.transform_point(&b));
+                Ok(PointSpec::new(&p.frame, [x.x, x.y, x.z]))
             })
-            .collect();
+            .collect::<Result<Vec<_>>>()?;
         builder = builder.foot(FootSpec::explicit(name, heel, pts));
     }
     let contact = builder.build(model)?;

@@ -33,7 +33,7 @@ pub fn control_error(py: Python<'_>, e: ControlError) -> PyErr {
     }
 }
 
-const SETTING_KEYS: [&str; 22] = [
+const SETTING_KEYS: [&str; 23] = [
     "belt_velocity",
     "ground_height",
     "sample_rate",
@@ -42,6 +42,7 @@ const SETTING_KEYS: [&str; 22] = [
     "law_parameters",
     "sole_depth",
     "sole_pairs",
+    "level_soles",
     "substeps",
     "settle_time",
     "stance_threshold",
@@ -98,6 +99,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             "lowpass_hz" => b.lowpass_hz(if value.is_none() { None } else { Some(num(&value)?) }),
             "sole_depth" => b.sole_depth(num(&value)?),
             "sole_pairs" => b.sole_pairs(read_sole_pairs(py, "settings['sole_pairs']", &value)?),
+            "level_soles" => b.level_soles(value.extract().map_err(|_| input_error(py, format!("settings['level_soles']: expected a bool, got {}", type_name(&value))))?),
             "substeps" => b.substeps(value.extract().map_err(|_| input_error(py, "settings['substeps']: expected an integer ≥ 1"))?),
             "settle_time" => b.settle_time(num(&value)?),
             "stance_threshold" => b.stance_threshold(num(&value)?),

@@ -76,6 +76,7 @@ def test_track_settings_reach_the_controller_and_refuse_bad_values() -> None:
         ({"coordinate_gains": {"knee_flexion_r": 100.0}}, "knee_flexion_r"),
         ({"sole_pairs": [(0.1, 0.1, 0.0)] * 4}, r"settings\['sole_pairs'\]\[0\]: expected \(forward, lateral, half_width, lift, on_toes\)"),
         ({"sole_pairs": [(0.1, 0.0, 0.1, float("inf"), False)] * 4}, "sole_pairs"),
+        ({"level_soles": "yes"}, r"settings\['level_soles'\]: expected a bool, got str"),
     ]:
         with pytest.raises(osc.InputError, match=message):
             osc.track(*args, settings={**trial.settings, **settings}, time_range=trial.time_range)
@@ -85,6 +86,8 @@ def test_track_settings_reach_the_controller_and_refuse_bad_values() -> None:
                 "law_parameters": {"friction": (0.7, 0.5)}}  # fmt: skip
     result = osc.track(*args, settings=settings, time_range=trial.time_range)
     assert result.metrics["time_range_s"] == pytest.approx(list(trial.time_range))
+    level = osc.track(*args, settings={**trial.settings, "level_soles": True}, time_range=trial.time_range)
+    assert level.metrics["settings"]["level_soles"] is True and result.metrics["settings"]["level_soles"] is False
     root = osc.track(*args, settings={**trial.settings, "joint_tracking": "decoupled_root"}, time_range=trial.time_range)
     pd = osc.track(*args, settings=trial.settings, time_range=trial.time_range)
     assert np.isfinite(root.tau).all() and not np.allclose(root.tau, pd.tau)

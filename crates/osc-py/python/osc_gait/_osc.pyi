@@ -502,7 +502,9 @@ def track(
 
     - data and contact: ``belt_velocity`` [vx, vy, vz] m/s, ``ground_height`` m (None: from the
       COP), ``sample_rate`` Hz, ``lowpass_hz`` (None: no filter), ``sole_depth`` m,
-      ``sole_pairs`` (``_SolePairs``: the sole layout's four point pairs), ``law``
+      ``sole_pairs`` (``_SolePairs``: the sole layout's four point pairs), ``level_soles``
+      (bool: each sole levelled flat at its foot's foot-flat instant, the loaded sample where the
+      measured foot turns slowest), ``law``
       ("anderson", "gerritsen", "hunt_crossley") and ``law_parameters`` (as ``ContactModel``'s),
       ``settle_time`` s, ``stance_threshold`` N;
     - controller: ``foot_kp`` s⁻² and ``foot_kv`` s⁻¹ (unset: 2√Kp), ``joint_kp``, ``joint_kv``,
