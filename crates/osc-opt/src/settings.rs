@@ -76,7 +76,7 @@ pub enum QpSolver {
     /// active-set method whose answer is kept only if it satisfies the QP's KKT conditions;
     /// a swing step that keeps every point clear is the unconstrained one. Clarabel solves
     /// what none of these settles (nearly singular `J`, unverified active sets, binding swing
-    /// clearances). Subject01's stride: ~17 ms, no Clarabel call (METHOD §5 says "a QP
+    /// clearances). Subject01's stride: ~12 ms, no Clarabel call (METHOD §5 says "a QP
     /// solver"; the issue named Clarabel: a departure in speed, not in the solution).
     #[default]
     Dense,
