@@ -241,6 +241,36 @@ fn the_default_sole_layout_lies_on_the_ground_when_standing() {
     }
 }
 
+/// A lateral offset moves each foot's pair to that foot's outside: +z (right) on the right foot,
+/// −z on the left (gait2392's axes: x forward, y up, z right), by `lateral · L`.
+#[test]
+fn lateral_offsets_point_outwards_on_both_feet() {
+    let h = HumanLowerBody::new(1.75, 75.0).unwrap();
+    let m = h.build().unwrap();
+    let q = standing(&m);
+    let base = SoleLayout::default().with_sole_depth(h.sole_depth());
+    let mut pairs = base.pairs;
+    pairs[2].lateral = 0.1;
+    let world = |layout: SoleLayout| -> Vec<Vector3<f64>> {
+        let c = ContactModel::builder().opensim_feet(layout).build(&m.model).unwrap();
+        let mut data = osc::core::Data::new(&m.model);
+        osc::core::forward_kinematics(&m.model, &mut data, &q).unwrap();
+        c.points().iter().map(|p| data.o_m_i[p.joint].transform_point(&p.local)).collect()
+    };
+    let (a, b) = (world(base), world(base.with_pairs(pairs)));
+    // L: the heel-to-MTP length along the sole, from the default pairs at 0.10 and 1.22.
+    let l = (a[6].x - a[0].x) / (1.22 - 0.10);
+    for (k, (pa, pb)) in a.iter().zip(&b).enumerate() {
+        let shift = pb - pa;
+        let expect = match k {
+            4 | 5 => 0.1 * l,    // right metatarsal pair
+            12 | 13 => -0.1 * l, // left metatarsal pair
+            _ => 0.0,
+        };
+        assert!((shift.z - expect).abs() < 1e-12 && shift.x.abs() < 1e-12 && shift.y.abs() < 1e-12, "point {k}: {shift:?}");
+    }
+}
+
 #[test]
 fn implausible_heights_and_masses_are_refused() {
     for (height, mass) in [(f64::NAN, 75.0), (0.0, 75.0), (-1.75, 75.0), (0.5, 75.0), (3.0, 75.0), (f64::INFINITY, 75.0)] {
