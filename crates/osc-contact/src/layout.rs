@@ -46,6 +46,15 @@ impl SolePair {
     pub const fn flat(forward: f64, half_width: f64, on_toes: bool) -> Self {
         SolePair { forward, lateral: 0.0, half_width, lift: 0.0, on_toes }
     }
+
+    /// The first value that makes no pair: a non-finite `forward`, `lateral` or `lift`, or a
+    /// half width that is not finite and ≥ 0.
+    pub fn invalid_value(&self) -> Option<f64> {
+        [self.forward, self.lateral, self.lift]
+            .into_iter()
+            .find(|x| !x.is_finite())
+            .or(Some(self.half_width).filter(|w| !(w.is_finite() && *w >= 0.0)))
+    }
 }
 
 /// The default sole layout: 4 pairs of points (8 per foot; 16 for two feet, as the paper).
@@ -135,7 +144,7 @@ impl SoleLayout {
             return Err(err(format!("lateral sign {} must be 1 (right foot) or −1 (left)", self.lateral_sign)));
         }
         for (k, p) in self.pairs.iter().enumerate() {
-            if !(p.forward.is_finite() && p.lateral.is_finite() && p.half_width.is_finite() && p.half_width >= 0.0 && p.lift.is_finite()) {
+            if p.invalid_value().is_some() {
                 return Err(err(format!(
                     "pair {k}: forward {}, lateral {} and lift {} must be finite, half width {} finite and ≥ 0",
                     p.forward, p.lateral, p.lift, p.half_width

@@ -70,9 +70,11 @@ pub fn opensim_contact_levelled(
     ground: Ground,
     flat: &[Se3],
 ) -> Result<(ContactModel, Vec<RigidFoot>)> {
-    let names = [("right", "calcn_r", "toes_r"), ("left", "calcn_l", "toes_l")];
-    if flat.len() != names.len() {
-        return Err(OptError::BadMeasurement(format!("{} foot-flat poses for 2 feet", flat.len())));
+    // The settings' layout on gait2392's feet (sole depth 0, so a point's height along the
+    // layout's `up` is its pair's lift; the left foot mirrored as in `opensim_contact`).
+    let probe = ContactModel::builder().opensim_feet(sole_layout(settings).with_sole_depth(0.0)).build(model)?;
+    if flat.len() != probe.feet().len() {
+        return Err(OptError::BadMeasurement(format!("{} foot-flat poses for {} feet", flat.len(), probe.feet().len())));
     }
     let n = *ground.normal();
     let ground = ground.with_belt_velocity(settings.belt_velocity)?;
@@ -83,32 +85,28 @@ pub fn opensim_contact_levelled(
         osc_contact::ContactLaw::HuntCrossley(l) => l.radius(),
         _ => 0.0,
     };
-    for ((name, heel, toes), x) in names.iter().zip(flat) {
-        let heel_id = model.frame_id(heel).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
-        let o_m_h = get_frame_placement(model, &data, heel_id).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+    let placement = |name: &str| -> Result<Se3> {
+        let id = model.frame_id(name).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
+        get_frame_placement(model, &data, id).map_err(|e| OptError::BadMeasurement(e.to_string()))
+    };
+    for (foot, x) in probe.feet().iter().zip(flat) {
+        let o_m_h = placement(&foot.frame_name)?;
         let h_m_o = o_m_h.inverse();
-        // The layout's points (sole depth 0, so a point's height along the layout's `up` is its
-        // pair's lift) in the heel frame.
-        let layout = sole_layout(settings).with_sole_depth(0.0);
-        let layout = if *name == "left" { layout.left() } else { layout };
-        let probe = ContactModel::builder().foot(FootSpec::default_layout(name, heel, toes).layout(layout)).build(model)?;
         let up0 = o_m_h.rot.transpose() * (-model.gravity() / model.gravity().norm());
         let up = x.rot.transpose() * n; // the ground normal in the heel frame at foot-flat
-        let pts = probe
-            .points()
+        let pts = probe.points()[foot.points.clone()]
             .iter()
             .map(|p| {
+                // In the heel frame, levelled, each point its pair's lift above the plane.
                 let b = h_m_o.transform_point(&data.o_m_i[p.joint].transform_point(&p.local));
                 let b = b - up * (up.dot(&b) + settings.sole_depth - lift - up0.dot(&b));
                 // Back in the frame the layout put it in (the toes' for the toes pair), at the
                 // neutral pose, so that the MTP still carries the toes' load.
-                let frame = model.frame_id(&p.frame).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
-                let o_m_f = get_frame_placement(model, &data, frame).map_err(|e| OptError::BadMeasurement(e.to_string()))?;
-                let x = o_m_f.inverse().transform_point(&o_m_h.transform_point(&b));
+                let x = placement(&p.frame)?.inverse().transform_point(&o_m_h.transform_point(&b));
                 Ok(PointSpec::new(&p.frame, [x.x, x.y, x.z]))
             })
             .collect::<Result<Vec<_>>>()?;
-        builder = builder.foot(FootSpec::explicit(name, heel, pts));
+        builder = builder.foot(FootSpec::explicit(&foot.name, &foot.frame_name, pts));
     }
     let contact = builder.build(model)?;
     let feet = (0..contact.feet().len())

@@ -291,13 +291,8 @@ impl SettingsBuilder {
         if !s.sole_depth.is_finite() {
             return bad("sole_depth", s.sole_depth, "must be finite");
         }
-        for p in &s.sole_pairs {
-            let finite = [p.forward, p.lateral, p.lift].map(|x| (x, x.is_finite()));
-            for (value, ok) in finite.into_iter().chain([(p.half_width, p.half_width.is_finite() && p.half_width >= 0.0)]) {
-                if !ok {
-                    return bad("sole_pairs", value, "forward, lateral and lift must be finite, half widths finite and ≥ 0");
-                }
-            }
+        if let Some(value) = s.sole_pairs.iter().find_map(|p| p.invalid_value()) {
+            return bad("sole_pairs", value, "forward, lateral and lift must be finite, half widths finite and ≥ 0");
         }
         s.swing_clearance = match self.clearance {
             Some(c) if c.is_finite() => c,
