@@ -191,6 +191,34 @@ fn subject01_with_levelled_soles() {
     }
 }
 
+/// The belt read from the measured feet: subject01's loaded feet ride at −1.15 m/s (the
+/// data folder's README says about −1.13), and the run uses and records it.
+#[test]
+fn subject01_belt_is_read_from_the_measured_feet() {
+    let Some(r) = run(TrackSettings::builder().estimate_belt_velocity(true)) else { return };
+    let m = &r.metrics;
+    assert_eq!(m["settings"]["belt_velocity_estimated"], serde_json::json!(true));
+    let used = m["settings"]["belt_velocity_m_s"][0].as_f64().unwrap();
+    let read = m["belt_velocity_estimate"]["velocity_m_s"][0].as_f64().unwrap();
+    assert_eq!(used, read);
+    assert!((-1.18..=-1.10).contains(&used), "belt read at {used} m/s");
+    assert!(m["belt_velocity_estimate"]["spread_m_s"].as_f64().unwrap() < 0.05);
+    for foot in ["calcn_r", "calcn_l"] {
+        let p = value(m, "foot_position_rms_mm", foot);
+        assert!(p <= 2.0, "{foot}: foot tracking {p} mm");
+    }
+}
+
+/// Without its belt the treadmill trial is refused, naming what the feet do.
+#[test]
+fn subject01_without_its_belt_is_refused() {
+    let Some(trial) = subject01() else { return };
+    let settings = TrackSettings::builder().build().unwrap();
+    let err = track(&trial.osim, &trial.motion, &trial.loads, &settings, Some(STRIDE)).unwrap_err();
+    let text = err.to_string();
+    assert!(matches!(err, ControlError::BadInput(_)) && text.contains("treadmill") && text.contains("-1.1"), "{text}");
+}
+
 /// The GRF threshold, met with the model's wrench fed forward and a near-interpolating
 /// reference ([`grf_settings`]).
 #[test]

@@ -117,6 +117,12 @@ fn the_demo_trial_tracks_through_and_is_compared_with_the_truth() {
     // The measured copies' offsets show against the truth (knee_angle_r: +3°).
     let (measured, _) = c.coordinate("knee_angle_r").unwrap();
     assert!((measured - 3.0).abs() < 1.5, "knee_angle_r measured − truth RMS {measured:.2}°");
+    // The belt read from the measured (biased, noisy, low-passed) feet: the trial's own belt
+    // within 5 % (−1.074 for −1.1 m/s, the readings spread by 0.11 m/s).
+    let belt = r.belt_estimate.expect("the demo's feet are loaded");
+    let given = trial.track_settings.optimisation.belt_velocity;
+    println!("belt: given {given:?}, read from the measured feet {:?} (spread {:.3} m/s)", belt.velocity, belt.spread);
+    assert!((belt.velocity - given).norm() < 0.05 * given.norm(), "estimate {:?} for the trial's {given:?}", belt.velocity);
 }
 
 /// Issue 5's known answer on a whole walking stride: on the trial without offsets and noise,

@@ -295,11 +295,18 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
         json!(r.feet.iter().zip(&r.optimal_feet_unconverged).map(|(f, n)| (f.body.clone(), json!(n))).collect::<Map<_, _>>()),
     );
     out.insert("regularised_steps".into(), json!(r.regularised_steps));
+    out.insert(
+        "belt_velocity_estimate".into(),
+        r.belt_estimate.map_or(Value::Null, |e| {
+            json!({"velocity_m_s": [e.velocity.x, e.velocity.y, e.velocity.z], "samples": e.samples, "spread_m_s": e.spread})
+        }),
+    );
     let o = &settings.optimisation;
+    let b = &r.belt_velocity;
     out.insert(
         "settings".into(),
         json!({"contact_law": o.law.name(), "sample_rate_hz": o.sample_rate, "substeps": settings.substeps,
-               "dt_s": settings.dt(), "belt_velocity_m_s": [o.belt_velocity.x, o.belt_velocity.y, o.belt_velocity.z],
+               "dt_s": settings.dt(), "belt_velocity_m_s": [b.x, b.y, b.z], "belt_velocity_estimated": settings.estimate_belt,
                "sole_depth_m": o.sole_depth, "level_soles": settings.level_soles,
                "sole_pairs": o.sole_pairs.iter()
                    .map(|p| json!({"forward": p.forward, "lateral": p.lateral, "half_width": p.half_width, "lift": p.lift, "on_toes": p.on_toes}))

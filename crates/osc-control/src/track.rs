@@ -8,7 +8,7 @@ use crate::initial_state::initial_state;
 use crate::metrics::compute_metrics;
 use crate::reference::TrackingReference;
 use crate::simulation::{distal_dofs, SimulationSettings, Simulator, StepReference};
-use crate::track_settings::TrackSettings;
+use crate::track_settings::{TrackSettings, BELT_GUARD};
 use crate::tracking_result::{FootSeries, PointSample, TrackingResult, WallTime};
 use nalgebra::{Matrix6, Vector6};
 use crate::settings::{ControllerSettings, CoordinateGains};
@@ -20,7 +20,7 @@ use osc_io::inverse_dynamics::{inverse_dynamics_of, AppliedLoads};
 use osc_io::osim::OsimModel;
 use osc_io::table::Table;
 use crate::foot_flat::foot_flat_poses;
-use osc_opt::{differentiate, measurement_of, opensim_contact, opensim_contact_levelled, FootTrajectorySolver, OpenSimFoot, SampleStatus};
+use osc_opt::{differentiate, estimate_belt_velocity, measurement_of, BeltEstimate, opensim_contact, opensim_contact_levelled, FootTrajectorySolver, OpenSimFoot, SampleStatus};
 use std::time::Instant;
 
 fn bad(msg: String) -> ControlError {
@@ -40,7 +40,7 @@ pub fn track(
     let start = Instant::now();
     let mut wall = WallTime::default();
     let model = &osim.model;
-    let opt = &settings.optimisation;
+    let mut opt = settings.optimisation.clone();
     let (a0, a1, s0) = analysed_range(motion, &loads.data, time_range, settings.settle_time)?;
 
     // Filter.
@@ -56,12 +56,19 @@ pub fn track(
         None => estimate_ground_height(&loads.data, loads, &up, settings.stance_threshold)?,
     };
     let ground = Ground::new(up * ground_height, up, opt.belt_velocity)?;
-    let (contact, rigid_feet) = opensim_contact(model, opt, ground)?;
+    let (contact, rigid_feet) = opensim_contact(model, &opt, ground)?;
     let (grf, foot_specs) = foot_columns(loads, &contact)?;
-    let measurement = measurement_of(model, &coordinates.splines, &grf, &foot_specs, (s0, a1), opt)?;
+    let measurement = measurement_of(model, &coordinates.splines, &grf, &foot_specs, (s0, a1), &opt)?;
+    let belt_estimate = belt_of(&measurement, &ground, &opt, settings.estimate_belt)?;
+    if let (true, Some(e)) = (settings.estimate_belt, belt_estimate) {
+        opt.belt_velocity = e.velocity;
+    }
+    let ground = ground.with_belt_velocity(opt.belt_velocity)?;
     let (contact, rigid_feet) = if settings.level_soles {
         let flat: Vec<Se3> = foot_flat_poses(&measurement, &up)?.into_iter().map(|(_, x)| x).collect();
-        opensim_contact_levelled(model, opt, ground, &flat)?
+        opensim_contact_levelled(model, &opt, ground, &flat)?
+    } else if settings.estimate_belt {
+        opensim_contact(model, &opt, ground)?
     } else {
         (contact, rigid_feet)
     };
@@ -200,6 +207,8 @@ pub fn track(
             .map(|f| f.iter().filter(|s| s.status != SampleStatus::Converged).count())
             .collect(),
         regularised_steps,
+        belt_estimate,
+        belt_velocity: opt.belt_velocity,
         wall_time: wall,
         metrics: serde_json::Value::Null,
     };
@@ -207,6 +216,26 @@ pub fn track(
     result.wall_time.total = start.elapsed().as_secs_f64();
     result.metrics = compute_metrics(&result, sim.contact.law(), settings)?;
     Ok(result)
+}
+
+/// The belt velocity read from the measured feet (`None` where no foot is loaded, unless it is to
+/// be used: then that is an error), and the guard of [`TrackSettings::estimate_belt`]: no belt
+/// while the loaded feet ride at more than [`BELT_GUARD`] is refused.
+fn belt_of(m: &osc_opt::Measurement, ground: &Ground, opt: &osc_opt::Settings, estimate: bool) -> Result<Option<BeltEstimate>, ControlError> {
+    let e = match estimate_belt_velocity(m, ground, 0.5) {
+        Ok(e) => e,
+        Err(err) if estimate => return Err(err.into()),
+        Err(_) => return Ok(None),
+    };
+    if !estimate && opt.belt_velocity == Vector3::zeros() && e.velocity.norm() > BELT_GUARD {
+        let v = e.velocity;
+        return Err(bad(format!(
+            "the loaded feet ride at ({:.3}, {:.3}, {:.3}) m/s (median of {} samples) but the belt velocity is zero: \
+             a treadmill trial? give its belt velocity, or let it be estimated (belt_velocity 'estimate')",
+            v.x, v.y, v.z, e.samples
+        )));
+    }
+    Ok(Some(e))
 }
 
 /// The controller settings of the run: the tracker's distal-joint gains on the dofs that move a

@@ -73,7 +73,16 @@ pub struct TrackSettings {
     /// `coordinate_gains` keep their own. Default `10⁴`: the toes carry the stiff contact and the
     /// optimal feet hold the MTP at the measured angle.
     pub distal_joint_kp: Option<f64>,
+    /// Use the belt velocity read from the measured feet ([`osc_opt::estimate_belt_velocity`])
+    /// instead of `optimisation.belt_velocity`. Default off. Off, a run whose belt velocity is
+    /// zero while the measured feet ride at more than [`BELT_GUARD`] in stance stops with
+    /// `BadInput` (a treadmill trial without its belt: METHOD §6 never assumes overground
+    /// walking silently).
+    pub estimate_belt: bool,
 }
+
+/// Speed of the loaded feet \[m/s\] above which a run with no belt velocity is refused.
+pub const BELT_GUARD: f64 = 0.3;
 
 impl Default for TrackSettings {
     fn default() -> Self {
@@ -97,6 +106,7 @@ impl Default for TrackSettings {
             reference_load_weight: 0.0,
             reference_transition: (0.04, 0.01),
             distal_joint_kp: Some(1.0e4),
+            estimate_belt: false,
         }
     }
 }
@@ -196,6 +206,11 @@ impl TrackSettingsBuilder {
     }
     pub fn distal_joint_kp(mut self, kp: Option<f64>) -> Self {
         self.s.distal_joint_kp = kp;
+        self
+    }
+    /// Read the belt velocity from the measured feet ([`TrackSettings::estimate_belt`]).
+    pub fn estimate_belt_velocity(mut self, on: bool) -> Self {
+        self.s.estimate_belt = on;
         self
     }
 

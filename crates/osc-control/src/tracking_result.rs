@@ -87,6 +87,11 @@ pub struct TrackingResult {
     /// Simulation steps whose task-space inverse needed regularisation (smallest pivot of
     /// `J M⁻¹ Jᵀ` below 1e-8 relative): near-singular foot Jacobians.
     pub regularised_steps: usize,
+    /// The belt velocity read from the measured feet ([`osc_opt::estimate_belt_velocity`]);
+    /// `None` where no foot is loaded. Whether it was used is [`crate::TrackSettings::estimate_belt`].
+    pub belt_estimate: Option<osc_opt::BeltEstimate>,
+    /// The belt velocity the run used (given, or the estimate) \[m/s\].
+    pub belt_velocity: Vector3<f64>,
     pub wall_time: WallTime,
     /// METHOD §8 metrics, in the `metrics.json` schema.
     pub metrics: serde_json::Value,

@@ -70,6 +70,9 @@
 //!   pose and advanced once per sample with the solved motion.
 //! - The two feet are independent given their measured wrenches, and are solved one after the
 //!   other.
+//! - [`estimate_belt_velocity`] reads a treadmill's belt from the measured feet (the velocity
+//!   of each loaded foot's point under its COP, median), for trials whose belt speed is not known
+//!   and as a check of a given one.
 //! - [`opensim_contact`] and [`opensim_measurement`] build the contact model of gait2392 feet
 //!   and the measurement from OpenSim IK/GRF files (OpenSim-ID-like coordinate filtering, GRF
 //!   interpolated linearly at the solver rate).
@@ -95,12 +98,14 @@
 //! marker-outlined foot with a rounded heel brings the right foot's COP error to 12.5 mm RMS but
 //! the left's up to 21.6 mm (BENCHMARKS.md), so the default stays the flat 206 mm sole.
 
+pub mod belt;
 pub mod differentiate;
 pub mod error;
 pub mod measurement;
 pub mod settings;
 pub mod solver;
 
+pub use belt::{estimate_belt_velocity, BeltEstimate};
 pub use differentiate::{differentiate, differentiate_weighted, left_jacobian, FootMotion};
 pub use error::{OptError, Result};
 pub use measurement::{measurement_of, opensim_contact, opensim_contact_levelled, opensim_measurement, OpenSimFoot};

@@ -87,8 +87,11 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             v.extract().map_err(|_| input_error(py, format!("settings['{key}']: expected a string, got {}", type_name(v))))
         };
         b = match key.as_str() {
+            "belt_velocity" if value.extract::<String>().is_ok_and(|v| v == "estimate") => b.estimate_belt_velocity(true),
             "belt_velocity" => {
-                let v: Vec<f64> = value.extract().map_err(|_| input_error(py, "settings['belt_velocity']: expected [vx, vy, vz] in m/s"))?;
+                let v: Vec<f64> = value
+                    .extract()
+                    .map_err(|_| input_error(py, "settings['belt_velocity']: expected [vx, vy, vz] in m/s or 'estimate'"))?;
                 if v.len() != 3 {
                     return Err(input_error(py, format!("settings['belt_velocity']: expected 3 numbers, got {}", v.len())));
                 }

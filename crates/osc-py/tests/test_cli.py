@@ -235,6 +235,18 @@ def test_track(capsys: pytest.CaptureFixture[str], trial: Path, tmp_path: Path, 
     assert stdout.rstrip().endswith(f"report: {out / 'report.md'}")
 
 
+def test_track_belt_estimate(capsys: pytest.CaptureFixture[str], trial: Path, tmp_path: Path, fake_track: list[dict[str, Any]]) -> None:
+    """--belt-speed estimate asks track to read the belt from the measured feet; anything but a
+    number or 'estimate' is a one-line usage error."""
+    status, _, err = run(capsys, *track_args(trial, tmp_path / "run", "--belt-speed", "estimate"))
+    assert status == 0 and err == "", err
+    assert fake_track[0]["settings"] == {"belt_velocity": "estimate"}
+    for bad, fragment in (("fast", "bad belt speed 'fast'"), ("inf", "not a finite number")):
+        status, _, err = run(capsys, *track_args(trial, tmp_path / "bad", "--belt-speed", bad))
+        assert status == 2
+        assert_one_line_error(status, err, "argument --belt-speed", fragment)
+
+
 def test_track_settings_file(capsys: pytest.CaptureFixture[str], trial: Path, tmp_path: Path, fake_track: list[dict[str, Any]]) -> None:
     """--settings passes a JSON object's keys to track; the options override them; a missing
     file, bad JSON or a non-object is a one-line error before any tracking."""

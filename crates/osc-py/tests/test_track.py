@@ -43,6 +43,21 @@ def test_track_subject01_returns_arrays_metrics_and_files(subject01: tuple[osc.M
     assert q.in_degrees and "knee_angle_r" in q.labels
 
 
+def test_track_reads_the_belt_or_refuses_a_treadmill_trial_without_it(subject01: tuple[osc.Model, Path]) -> None:
+    """belt_velocity 'estimate' reads subject01's belt from the loaded feet (about −1.15 m/s;
+    its README says about −1.13); with no belt at all the treadmill trial is refused."""
+    model, folder = subject01
+    ik, loads = folder / "subject01_walk1_ik.mot", folder / "subject01_walk1_grf.xml"
+    m = osc.track(model, ik, loads, settings={"belt_velocity": "estimate"}, time_range=(0.618, 1.852)).metrics
+    assert m["settings"]["belt_velocity_estimated"] is True
+    assert m["settings"]["belt_velocity_m_s"] == m["belt_velocity_estimate"]["velocity_m_s"]
+    assert -1.18 <= m["settings"]["belt_velocity_m_s"][0] <= -1.10
+    with pytest.raises(osc.InputError, match="treadmill"):
+        osc.track(model, ik, loads, time_range=(0.618, 1.852))
+    with pytest.raises(osc.InputError, match="or 'estimate'"):
+        osc.track(model, ik, loads, settings={"belt_velocity": "fast"})
+
+
 def test_track_refuses_bad_settings_and_ranges(subject01: tuple[osc.Model, Path]) -> None:
     model, folder = subject01
     ik, loads = folder / "subject01_walk1_ik.mot", folder / "subject01_walk1_grf.xml"

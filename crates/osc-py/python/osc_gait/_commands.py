@@ -236,7 +236,9 @@ def settings_from(args: argparse.Namespace) -> dict[str, Any]:
         settings["sole_depth"] = args.sole_depth
     elif size is not None:  # the built-in model's soles are where its default contact points go
         settings["sole_depth"] = _osc.Model.human_lower_body_sole_depth(size[0])
-    if args.belt_speed is not None:
+    if args.belt_speed == "estimate":
+        settings["belt_velocity"] = "estimate"
+    elif args.belt_speed is not None:
         settings["belt_velocity"] = [args.belt_speed, 0.0, 0.0]
     for key, value in (("ground_height", args.ground_height), ("sample_rate", args.sample_rate),
                        ("lowpass_hz", args.lowpass), ("law", args.law)):  # fmt: skip
@@ -277,7 +279,10 @@ def run_track(args: argparse.Namespace, progress: Progress) -> int:
 
     with progress.stage("writing the results and the report"):
         result.write(out)
-        report = write_report(out, title=args.title, belt_velocity=args.belt_speed, ground_height=args.ground_height)
+        # The belt the run used (given, from a settings file, or estimated) places the ground.
+        belt = (result.metrics.get("settings") or {}).get("belt_velocity_m_s")
+        used = belt[0] if belt else (args.belt_speed if isinstance(args.belt_speed, float) else None)
+        report = write_report(out, title=args.title, belt_velocity=used, ground_height=args.ground_height)
     print_summary(result.metrics, out, report)
     return 0
 

@@ -500,8 +500,11 @@ def track(
     expressed in ground; ``grf`` replaces the loads' data file. ``settings`` keys (defaults:
     the Rust ``TrackSettings``'):
 
-    - data and contact: ``belt_velocity`` [vx, vy, vz] m/s, ``ground_height`` m (None: from the
-      COP), ``sample_rate`` Hz, ``lowpass_hz`` (None: no filter), ``sole_depth`` m,
+    - data and contact: ``belt_velocity`` [vx, vy, vz] m/s or ``"estimate"`` (read from the
+      measured feet: the velocity of each loaded foot's point under its COP, median; the
+      metrics' ``belt_velocity_estimate`` has it for every run; with no belt given, a run whose
+      loaded feet ride at more than 0.3 m/s raises ``InputError``), ``ground_height`` m (None:
+      from the COP), ``sample_rate`` Hz, ``lowpass_hz`` (None: no filter), ``sole_depth`` m,
       ``sole_pairs`` (``_SolePairs``: the sole layout's four point pairs), ``level_soles``
       (bool: each sole levelled flat at its foot's foot-flat instant, the loaded sample where the
       measured foot turns slowest), ``law``

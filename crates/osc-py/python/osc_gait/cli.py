@@ -31,6 +31,17 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
+def _finite(text: str, what: str, expected: str) -> float:
+    """``text`` as a finite number, else the usage error ``bad {what}: expected …``."""
+    try:
+        number = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"bad {what}: expected {expected}") from None
+    if not math.isfinite(number):
+        raise argparse.ArgumentTypeError(f"bad {what}: not a finite number")
+    return number
+
+
 def parse_lock(text: str) -> Lock:
     """``NAME`` (at its default) or ``NAME=VALUE`` (degrees for rotational coordinates, else m)."""
     name, sep, value = text.partition("=")
@@ -39,13 +50,12 @@ def parse_lock(text: str) -> Lock:
         raise argparse.ArgumentTypeError(f"bad coordinate name in {text!r}: expected NAME or NAME=VALUE")
     if not sep:
         return (name, None)
-    try:
-        number = float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"bad value in {text!r}: expected NAME=NUMBER, e.g. lumbar_extension=-18.9") from None
-    if not math.isfinite(number):
-        raise argparse.ArgumentTypeError(f"bad value in {text!r}: not a finite number")
-    return (name, number)
+    return (name, _finite(value, f"value in {text!r}", "NAME=NUMBER, e.g. lumbar_extension=-18.9"))
+
+
+def _belt_speed(text: str) -> float | str:
+    """``--belt-speed``: a finite number (m/s) or ``estimate``."""
+    return text if text == "estimate" else _finite(text, f"belt speed {text!r}", "a number (m/s) or 'estimate'")
 
 
 def _add_model(p: argparse.ArgumentParser, positional: bool = False) -> None:
@@ -90,8 +100,9 @@ def _build() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser
     p.add_argument("--motion", required=True, metavar="ik.mot", help="the measured coordinates (IK output, .mot/.sto)")
     p.add_argument("--loads", required=True, metavar="grf.xml", help="the ExternalLoads file (its data file is found next to it)")
     p.add_argument("--grf", metavar="grf.mot", help="a GRF data file replacing the one the loads file names")
-    p.add_argument("--belt-speed", type=float, metavar="V",
-                   help="treadmill: forward velocity of the belt surface in the ground frame (m/s), e.g. -1.13")  # fmt: skip
+    p.add_argument("--belt-speed", type=_belt_speed, metavar="V",
+                   help="treadmill: forward velocity of the belt surface in the ground frame (m/s), e.g. -1.13, "
+                        "or 'estimate' (read from the measured feet)")  # fmt: skip
     p.add_argument("--time", nargs=2, type=float, metavar=("START", "END"), help="the interval to track (s), e.g. 0.618 1.852")
     p.add_argument("--sample-rate", type=float, metavar="HZ", help="output sample rate (default: the tracker's)")
     p.add_argument("--lowpass", type=float, metavar="HZ", help="low-pass cutoff of the measured coordinates (default: the tracker's)")
