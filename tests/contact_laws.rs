@@ -94,6 +94,48 @@ fn anderson_values_match_hand_calculations() {
     assert!(close(s.sliding, before * (-1.0f64).exp(), 1e-14));
 }
 
+/// Simbody's set-point rule (`SpringZeroUpdate::Elastic`): the damper alone saturating the
+/// force leaves the set point where it is (METHOD's rule moves it by the damper's share); the
+/// spring alone beyond the cap moves it to where the spring gives the cap along its own
+/// direction; and the rule is continuous where the spring reaches the cap.
+#[test]
+fn the_elastic_spring_zero_update_is_simbodys() {
+    let elastic = ContactLaw::from(AndersonLaw::builder().spring_zero_update(SpringZeroUpdate::Elastic).build().unwrap());
+    let total = ContactLaw::from(AndersonLaw::default());
+    assert_eq!(AndersonLaw::default().spring_zero_update(), SpringZeroUpdate::Total);
+    let (h, cap, kt) = (0.0065905, 0.7 * 0.5336, 20000.0);
+    // Stretched 10 µm (spring 0.2 N < cap) but slipping at 2 mm/s (damper 0.57 N): saturated.
+    let k = kin(h, 0.0, [1e-5, 0.0, 0.0], [2e-3, 0.0, 0.0]);
+    let f = elastic.force(&k, &STILL);
+    assert!(f.saturated);
+    let (mut se, mut st) = (STILL, STILL);
+    elastic.advance(&mut se, &k, &f, &Vector3::zeros(), 1e-3);
+    total.advance(&mut st, &k, &total.force(&k, &STILL), &Vector3::zeros(), 1e-3);
+    assert_eq!(se.set_point, Vector3::zeros(), "the damper alone does not move Simbody's set point");
+    assert!(close(st.set_point.x, 1e-5 - cap / kt, 1e-15), "METHOD's rule counts the damper: {st:?}");
+    // Stretched 0.1 mm along (3, 0, 4)/5 (spring 2 N > cap), slipping across: the set point goes
+    // to where the spring gives the cap along the stretch.
+    let d = Vector3::new(0.6, 0.0, 0.8);
+    let k = kin(h, 0.0, (d * 1e-4).into(), [0.0, 0.0, -5e-3]);
+    let mut s = STILL;
+    elastic.advance(&mut s, &k, &elastic.force(&k, &STILL), &Vector3::zeros(), 1e-3);
+    assert!((s.set_point - (d * 1e-4 - d * (cap / kt))).norm() < 1e-15, "{s:?}");
+    // Continuity: just inside and just beyond the spring's cap the set points agree to the
+    // excess; METHOD's rule jumps at its boundary by the damper's share c_t w/k_t (0.14 µm at
+    // w = 10 µm/s).
+    let at = |stretch: f64, law: &ContactLaw| {
+        let k = kin(h, 0.0, [stretch, 0.0, 0.0], [1e-5, 0.0, 0.0]);
+        let mut s = STILL;
+        law.advance(&mut s, &k, &law.force(&k, &STILL), &Vector3::zeros(), 1e-3);
+        s.set_point.x
+    };
+    let edge = cap / kt; // the spring alone at the cap: Simbody's boundary
+    assert!((at(edge * (1.0 - 1e-9), &elastic) - at(edge * (1.0 + 1e-9), &elastic)).abs() < 1e-12);
+    let edge = (cap - 2.0 * kt.sqrt() * 1e-5) / kt; // spring and damper at the cap: METHOD's
+    let jump = (at(edge * (1.0 - 1e-9), &total) - at(edge * (1.0 + 1e-9), &total)).abs();
+    assert!(close(jump, 2.0 * kt.sqrt() * 1e-5 / kt, 1e-6), "{jump}");
+}
+
 #[test]
 fn hunt_crossley_values_match_hand_calculations() {
     let l = HuntCrossleyLaw::default();

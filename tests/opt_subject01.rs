@@ -8,7 +8,10 @@
 //! figures and the no-slip COP bound of the sole, and checks what is met (force, free moment,
 //! penetration, swing, foot-flat convergence); the issue's thresholds are in the ignored
 //! `subject01_meets_the_issue_thresholds` (COP and sliding are out of reach of the 8-point sole,
-//! see the crate docs). For exploring, `OSC_LAW=gerritsen|hunt`, `OSC_DEPTH=<m>`,
+//! see the crate docs). `subject01_refined_optimal_feet_are_smooth_and_keep_the_wrench` checks
+//! the refinement (Simbody's set-point rule). For exploring, `OSC_LAW=gerritsen|hunt|elastic`
+//! (elastic: Anderson with Simbody's set-point rule), `OSC_REFINE=1|<acceleration scale>,<moment
+//! scale>,<deviation scale>,<iterations>`, `OSC_BELT=<vx m/s>`, `OSC_DEPTH=<m>`,
 //! `OSC_PENALTY=<N>,<N·m>`, `OSC_RATE=<m/s>,<rad/s>|none`, `OSC_SOLE=<16 numbers>` (the sole's
 //! pairs, see [`sole_pairs`]) and `OSC_LEVEL=0` (default layout) change the settings, `OSC_TRACE=1` prints every sixth stance sample, `OSC_DUMP=<path>` writes
 //! every sample of the stride to `<path>.right` and `<path>.left` (time, stance, status,
@@ -37,6 +40,9 @@ struct Figures {
     penetration_max: f64,
     /// No-slip lower bound of the COP RMS error \[m\] (see [`cop_bound`]).
     cop_bound: f64,
+    /// RMS second difference of the foot over its stance samples \[m/s², rad/s²\]: how much the
+    /// solution shakes (the controller's reference differentiates it).
+    shake: (f64, f64),
 }
 
 /// A contact point that does not slide keeps its position on the belt, so a rigid foot's COP
@@ -65,7 +71,29 @@ fn sole_pairs(spec: &str) -> [SolePair; 4] {
     })
 }
 
+/// `OSC_REFINE`: `1` (the defaults) or `<acceleration scale>,<moment scale>,<deviation scale>,<iterations>`.
+fn refinement(spec: &str) -> Refinement {
+    let v: Vec<f64> = spec.split(',').map(|x| x.trim().parse().expect("OSC_REFINE: numbers")).collect();
+    let d = Refinement::default();
+    if v.len() < 4 {
+        return d;
+    }
+    Refinement {
+        acceleration_scale: v[0],
+        moment_scale: v[1],
+        deviation_scale: v[2],
+        max_iterations: v[3] as usize,
+        ..d
+    }
+}
+
 fn run() -> Option<(Solution, Vec<Figures>)> {
+    run_with(false)
+}
+
+/// The stride's optimal feet; `refined`: with Simbody's set-point rule and the default
+/// refinement (else the `OSC_*` settings).
+fn run_with(refined: bool) -> Option<(Solution, Vec<Figures>)> {
     let dir = shared_dir()?.join("data/opensim-gait2392");
     let locks: Vec<(String, Option<f64>)> =
         ["lumbar_extension", "lumbar_bending", "lumbar_rotation"].iter().map(|c| (c.to_string(), Some(0.0))).collect();
@@ -73,9 +101,12 @@ fn run() -> Option<(Solution, Vec<Figures>)> {
     assert_eq!(osim.model.nv(), 20);
     let ik = osc::io::storage::read_storage(dir.join("subject01_walk1_ik.mot")).unwrap();
     let grf = osc::io::storage::read_storage(dir.join("subject01_walk1_grf.mot")).unwrap();
+    let elastic = AndersonLaw::builder().spring_zero_update(SpringZeroUpdate::Elastic).build().unwrap();
     let law: ContactLaw = match std::env::var("OSC_LAW").as_deref() {
+        _ if refined => elastic.into(),
         Ok("gerritsen") => GerritsenLaw::default().into(),
         Ok("hunt") => HuntCrossleyLaw::default().into(),
+        Ok("elastic") => elastic.into(),
         _ => AndersonLaw::default().into(),
     };
     let depth: f64 = std::env::var("OSC_DEPTH").ok().and_then(|s| s.parse().ok()).unwrap_or(0.055);
@@ -96,6 +127,7 @@ fn run() -> Option<(Solution, Vec<Figures>)> {
         })
         .belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
         .sole_pairs(std::env::var("OSC_SOLE").ok().map_or(Settings::default().sole_pairs, |p| sole_pairs(&p)))
+        .refinement(if refined { Some(Refinement::default()) } else { std::env::var("OSC_REFINE").ok().map(|v| refinement(&v)) })
         .build()
         .unwrap();
     let ground = Ground::new(Vector3::new(0.0, -0.0075, 0.0), Vector3::y(), Vector3::zeros()).unwrap();
@@ -171,8 +203,11 @@ fn run() -> Option<(Solution, Vec<Figures>)> {
             use std::io::Write;
             let mut fh = std::fs::File::create(format!("{path}.{name}")).unwrap();
             for (k, s) in samples.iter().enumerate() {
-                writeln!(fh, "{:.4} {} {:?} {} {} {:.6} {:.6} {:.6} {:.6}", STRIDE.0 + k as f64 / 600.0, s.stance, s.status, s.iterations, s.qp_solves,
-                    s.force_residual.norm(), (s.grf.normal_moment - s.measured_grf.normal_moment).abs(), (s.grf.cop - s.measured_grf.cop).norm()*1e3, s.position_deviation*1e3).unwrap();
+                let r = osc::core::spatial::log3(&s.pose.rot);
+                let sat = s.points.iter().filter(|p| p.force.saturated && p.force.normal > 1.0).count();
+                writeln!(fh, "{:.4} {} {:?} {} {} {:.6} {:.6} {:.6} {:.6} {:.7} {:.7} {:.7} {:.7} {:.7} {:.7} {}", STRIDE.0 + k as f64 / 600.0, s.stance, s.status, s.iterations, s.qp_solves,
+                    s.force_residual.norm(), (s.grf.normal_moment - s.measured_grf.normal_moment).abs(), (s.grf.cop - s.measured_grf.cop).norm()*1e3, s.position_deviation*1e3,
+                    s.pose.trans.x, s.pose.trans.y, s.pose.trans.z, r.x, r.y, r.z, sat).unwrap();
             }
         }
         let mut counts = std::collections::BTreeMap::new();
@@ -241,7 +276,25 @@ fn run() -> Option<(Solution, Vec<Figures>)> {
             slide_max,
             penetration_max,
             cop_bound,
+            shake: (0.0, 0.0),
         });
+    }
+    for (f, name) in ["right", "left"].iter().enumerate() {
+        let x = &sol.feet[f];
+        let (mut sp, mut sr, mut n) = (0.0, 0.0, 0);
+        for k in (1..x.len() - 1).filter(|&k| x[k].stance && sol.time[k] >= STRIDE.0) {
+            let a = (pose_difference(&x[k + 1].pose, &x[k].pose) - pose_difference(&x[k].pose, &x[k - 1].pose)) / (dt * dt);
+            sp += a.fixed_rows::<3>(0).norm_squared();
+            sr += a.fixed_rows::<3>(3).norm_squared();
+            n += 1;
+        }
+        figures[f].shake = ((sp / n.max(1) as f64).sqrt(), (sr / n.max(1) as f64).sqrt());
+        println!(
+            "{name}: second difference in stance RMS {:.1} m/s², {:.1} rad/s²; refinement {:?}",
+            figures[f].shake.0,
+            figures[f].shake.1,
+            sol.refinement.get(f)
+        );
     }
     // The controller's reference: smooth rates of the right foot.
     let poses: Vec<_> = sol.feet[0].iter().map(|s| s.pose).collect();
@@ -312,6 +365,26 @@ fn subject01_meets_the_issue_thresholds() {
 /// Levelling a sole keeps its pairs' lifts and bodies: at the foot-flat pose each point of a
 /// layout with a lifted heel-back pair and toe pair sits its lift above where the flat layout's
 /// point sits, and the toes pair is still on the toes.
+/// The refinement ([`Refinement`], with Simbody's set-point rule so that the contact state moves
+/// continuously): the optimal feet stop shaking while the wrench stays within the issue's force
+/// and free-moment thresholds (COP and sliding are the sole's, as above).
+#[test]
+fn subject01_refined_optimal_feet_are_smooth_and_keep_the_wrench() {
+    let Some((sol, refined)) = run_with(true) else { return };
+    let (_, per_sample) = run().unwrap();
+    let bw = MASS * G;
+    for f in 0..2 {
+        let (a, b) = (&per_sample[f], &refined[f]);
+        println!("foot {f}: shake {:.0} m/s², {:.0} rad/s² → {:.0}, {:.0}; force RMS {:.2} → {:.2} N", a.shake.0, a.shake.1, b.shake.0, b.shake.1, a.force_rms, b.force_rms);
+        assert!(b.shake.0 < 0.1 * a.shake.0 && b.shake.1 < 0.1 * a.shake.1, "foot {f}: {:?} → {:?}", a.shake, b.shake);
+        assert!(b.force_rms <= 0.01 * bw, "foot {f}: force residual RMS {} N", b.force_rms);
+        assert!(b.free_moment_rms <= 1.0, "foot {f}: free moment RMS {} N·m", b.free_moment_rms);
+        assert!(b.penetration_max < 1e-3, "foot {f}: {} m below the plane", b.penetration_max);
+        let r = &sol.refinement[f];
+        assert!(r.objective_after < 0.05 * r.objective_before && r.iterations > 0, "{r:?}");
+    }
+}
+
 #[test]
 fn levelled_soles_keep_the_lift_of_their_pairs() {
     let Some(dir) = shared_dir().map(|d| d.join("data/opensim-gait2392")) else { return };

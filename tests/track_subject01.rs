@@ -33,7 +33,9 @@ fn grf_settings() -> TrackSettingsBuilder {
 /// OSC_ROOT_KP=<the pelvis dofs' Kp, s⁻² for the decoupled variants>, OSC_ROTATION_WEIGHT=<the
 /// optimal feet's rotation weight, 1/rad²>, OSC_CUTOFF=<the foot reference's smoothing cutoff, Hz>,
 /// OSC_SOLE=<16 numbers: (forward, lateral, half width, lift) of the four sole pairs>,
-/// OSC_STANCE=<the stance threshold, N>, OSC_LEVEL=1 (levelled soles).
+/// OSC_STANCE=<the stance threshold, N>, OSC_LEVEL=1 (levelled soles), OSC_ZERO=elastic (Simbody's
+/// set-point rule), OSC_REFINE=1|<acceleration scale>,<moment scale>,<deviation scale>,<iterations>
+/// (the optimal feet's refinement).
 fn explored() -> TrackSettingsBuilder {
     let env = |k: &str| std::env::var(k).ok();
     let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
@@ -45,7 +47,25 @@ fn explored() -> TrackSettingsBuilder {
         builder = builder.level_soles(true);
     }
     let stance = env("OSC_STANCE").and_then(|s| s.parse::<f64>().ok());
-    if rotation_weight.is_some() || cutoff.is_some() || sole.is_some() || stance.is_some() {
+    let refine = env("OSC_REFINE").map(|v| {
+        let g: Vec<f64> = v.split(',').map(|x| x.parse().unwrap()).collect();
+        let d = osc::opt::Refinement::default();
+        if g.len() < 4 {
+            return d;
+        }
+        osc::opt::Refinement { acceleration_scale: g[0], moment_scale: g[1], deviation_scale: g[2], max_iterations: g[3] as usize, ..d }
+    });
+    // OSC_ZERO=elastic: the Anderson law with Simbody's set-point rule.
+    let law: osc::contact::ContactLaw = match env("OSC_ZERO").as_deref() {
+        Some("elastic") => osc::contact::AndersonLaw::builder()
+            .spring_zero_update(osc::contact::SpringZeroUpdate::Elastic)
+            .build()
+            .unwrap()
+            .into(),
+        _ => osc::contact::AndersonLaw::default().into(),
+    };
+    builder = builder.law(law.clone());
+    if rotation_weight.is_some() || cutoff.is_some() || sole.is_some() || stance.is_some() || refine.is_some() {
         let d = osc::opt::Settings::default();
         let pairs = sole.map_or(d.sole_pairs, |v| {
             std::array::from_fn(|k| osc::contact::SolePair {
@@ -61,7 +81,9 @@ fn explored() -> TrackSettingsBuilder {
             .weights(1.0, rotation_weight.unwrap_or(d.rotation_weight))
             .differentiation_cutoff(cutoff.or(d.differentiation_cutoff))
             .stance_threshold(stance.unwrap_or(d.stance_threshold))
-            .sole_pairs(pairs);
+            .sole_pairs(pairs)
+            .law(law)
+            .refinement(refine);
         builder = builder.optimisation(opt);
     }
     let mut c = TrackSettings::default().controller;

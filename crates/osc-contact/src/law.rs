@@ -127,15 +127,29 @@ impl ContactLaw {
     }
 
     /// Advances one point's state over `dt` after an evaluation `(k, f)` at the step's start:
-    /// for the Anderson law, when the cap bound the set point jumps to `p0 = p_t + F_t/k_t` (the
-    /// spring alone then gives the capped force) and the sliding fraction relaxes (time constant
+    /// for the Anderson law the set point moves as its [`SpringZeroUpdate`] says (by default,
+    /// when the cap bound, to `p0 = p_t + F_t/k_t`: the spring alone then gives the capped
+    /// force) and the sliding fraction relaxes (time constant
     /// τ) towards 1 if the cap bound, towards 0 if `|slip| < v_settle`, else stays. For every law
     /// the set point then moves with the belt, `p0 += v_belt dt`. `dt ≥ 0` (checked by the
     /// callers [`crate::ContactModel::advance_state`] and [`crate::RigidFoot::advance_state`]).
     pub fn advance(&self, state: &mut PointState, k: &PointKinematics, f: &PointForce, belt_velocity: &Vector3<f64>, dt: f64) {
         if let ContactLaw::Anderson(l) = self {
-            if f.saturated {
-                state.set_point = k.tangential_position + f.tangential / l.k_t;
+            match l.zero_update {
+                SpringZeroUpdate::Total => {
+                    if f.saturated {
+                        state.set_point = k.tangential_position + f.tangential / l.k_t;
+                    }
+                }
+                SpringZeroUpdate::Elastic => {
+                    // The cap of the evaluation (its sliding fraction, before the update below).
+                    let cap = (l.mu_s - state.sliding.clamp(0.0, 1.0) * (l.mu_s - l.mu_k)) * f.normal;
+                    let elastic = -(k.tangential_position - state.set_point) * l.k_t;
+                    let e = elastic.norm();
+                    if e > cap {
+                        state.set_point = k.tangential_position + elastic * (cap / (e * l.k_t));
+                    }
+                }
             }
             let target = if f.saturated {
                 Some(1.0)
@@ -333,9 +347,9 @@ impl GerritsenLaw {
 /// sliding fraction `s` of the [`PointState`].
 ///
 /// The set point and the sliding fraction are explicit state, changed only by
-/// [`ContactLaw::advance`]: when the cap binds, `p0 = p_t + F_t/k_t` (METHOD §6: the spring alone
-/// then gives the capped force; Simbody instead caps the elastic part alone, which differs only
-/// while the damper is large); `s` relaxes as Simbody's sliding state; `p0` moves with the belt.
+/// [`ContactLaw::advance`]: the set point as the [`SpringZeroUpdate`] says (default METHOD §6's
+/// `p0 = p_t + F_t/k_t` when the cap binds); `s` relaxes as Simbody's sliding state; `p0` moves
+/// with the belt.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AndersonLaw {
     d0: f64,
@@ -349,6 +363,24 @@ pub struct AndersonLaw {
     mu_k: f64,
     tau: f64,
     v_settle: f64,
+    zero_update: SpringZeroUpdate,
+}
+
+/// How the Anderson law's shear-spring set point moves where friction limits the force.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SpringZeroUpdate {
+    /// METHOD §6: when the whole shear force (spring and damper) reaches the cap `μ F_n`, the
+    /// set point moves to `p0 = p_t + F_t/k_t` with the capped force, so that the spring alone
+    /// gives it. Where the cap starts to bind, the set point jumps by `c_t w/k_t` (the damper's
+    /// share, `w` the slip velocity): the contact state is discontinuous in the motion.
+    #[default]
+    Total,
+    /// Simbody's `ExponentialSpringForce`: only when the spring's (elastic) part alone exceeds
+    /// the cap does the set point move, to where the elastic part equals the cap along its own
+    /// direction, `p0 = p_t + μ F_n f_e/(k_t |f_e|)`; the damper is not counted. Continuous in the
+    /// motion (at the boundary the new set point is the old one), which a trajectory optimisation
+    /// over many samples needs ([`crate`]'s users: `osc_opt::Refinement`).
+    Elastic,
 }
 
 impl Default for AndersonLaw {
@@ -368,6 +400,7 @@ impl Default for AndersonLaw {
             mu_k: 0.5,
             tau: 0.01,
             v_settle: 0.01,
+            zero_update: SpringZeroUpdate::Total,
         }
     }
 }
@@ -419,6 +452,11 @@ impl AndersonLawBuilder {
         self.0.v_settle = v;
         self
     }
+    /// How the set point moves where friction limits the force (default [`SpringZeroUpdate::Total`]).
+    pub fn spring_zero_update(mut self, u: SpringZeroUpdate) -> Self {
+        self.0.zero_update = u;
+        self
+    }
     pub fn build(self) -> Result<AndersonLaw> {
         let l = self.0;
         check(ANDERSON, "d0", l.d0, true, "finite")?;
@@ -465,6 +503,9 @@ impl AndersonLaw {
     }
     pub fn settle_velocity(&self) -> f64 {
         self.v_settle
+    }
+    pub fn spring_zero_update(&self) -> SpringZeroUpdate {
+        self.zero_update
     }
 
     /// The normal force of a point at rest at height `h`: `d1 exp(−d2 (h − d0))` (clamped).

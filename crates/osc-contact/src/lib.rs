@@ -77,7 +77,7 @@ pub use error::{ContactError, Result};
 pub use ground::Ground;
 pub use law::{
     AndersonLaw, AndersonLawBuilder, ContactLaw, GerritsenLaw, GerritsenLawBuilder, HuntCrossleyLaw, HuntCrossleyLawBuilder,
-    PointForce, PointJacobian, PointKinematics, PointState,
+    PointForce, PointJacobian, PointKinematics, PointState, SpringZeroUpdate,
 };
 pub use layout::{PointSpec, SoleLayout, SolePair};
 pub use output::{ContactOutput, FootOutput, GroundReaction, PointContact};

@@ -303,9 +303,18 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
     );
     let o = &settings.optimisation;
     let b = &r.belt_velocity;
+    let spring_zero = match &o.law {
+        ContactLaw::Anderson(l) => json!(format!("{:?}", l.spring_zero_update())),
+        _ => Value::Null,
+    };
+    let refinement = o.refinement.map_or(Value::Null, |f| {
+        json!({"force_scale": f.force_scale, "moment_scale": f.moment_scale, "acceleration_scale": f.acceleration_scale,
+               "deviation_scale": f.deviation_scale, "margin": f.margin, "max_iterations": f.max_iterations})
+    });
     out.insert(
         "settings".into(),
-        json!({"contact_law": o.law.name(), "sample_rate_hz": o.sample_rate, "substeps": settings.substeps,
+        json!({"contact_law": o.law.name(), "spring_zero_update": spring_zero, "optimal_feet_refinement": refinement,
+               "sample_rate_hz": o.sample_rate, "substeps": settings.substeps,
                "dt_s": settings.dt(), "belt_velocity_m_s": [b.x, b.y, b.z], "belt_velocity_estimated": settings.estimate_belt,
                "sole_depth_m": o.sole_depth, "level_soles": settings.level_soles,
                "sole_pairs": o.sole_pairs.iter()

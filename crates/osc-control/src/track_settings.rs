@@ -208,6 +208,11 @@ impl TrackSettingsBuilder {
         self.s.distal_joint_kp = kp;
         self
     }
+    /// The optimal feet's stance-wide refinement ([`osc_opt::Settings::refinement`]).
+    pub fn refinement(mut self, refinement: Option<osc_opt::Refinement>) -> Self {
+        self.opt = self.opt.refinement(refinement);
+        self
+    }
     /// Read the belt velocity from the measured feet ([`TrackSettings::estimate_belt`]).
     pub fn estimate_belt_velocity(mut self, on: bool) -> Self {
         self.s.estimate_belt = on;

@@ -70,6 +70,12 @@
 //!   pose and advanced once per sample with the solved motion.
 //! - The two feet are independent given their measured wrenches, and are solved one after the
 //!   other.
+//! - Optionally ([`Settings::refinement`], [`Refinement`]) the per-sample solution is then
+//!   refined as one least-squares problem over all samples of each foot (wrench, smoothness,
+//!   deviation; module [`refine`]): the directions the wrench does not fix stop shaking
+//!   (subject01: second differences in stance 652 → 24 m/s² on the right) at a force residual of
+//!   a few newtons. Use it with the Anderson law's continuous set-point rule
+//!   ([`osc_contact::SpringZeroUpdate::Elastic`]).
 //! - [`estimate_belt_velocity`] reads a treadmill's belt from the measured feet (the velocity
 //!   of each loaded foot's point under its COP, median), for trials whose belt speed is not known
 //!   and as a check of a given one.
@@ -98,10 +104,12 @@
 //! marker-outlined foot with a rounded heel brings the right foot's COP error to 12.5 mm RMS but
 //! the left's up to 21.6 mm (BENCHMARKS.md), so the default stays the flat 206 mm sole.
 
+pub mod banded;
 pub mod belt;
 pub mod differentiate;
 pub mod error;
 pub mod measurement;
+pub mod refine;
 pub mod settings;
 pub mod solver;
 
@@ -109,6 +117,7 @@ pub use belt::{estimate_belt_velocity, BeltEstimate};
 pub use differentiate::{differentiate, differentiate_weighted, left_jacobian, FootMotion};
 pub use error::{OptError, Result};
 pub use measurement::{measurement_of, opensim_contact, opensim_contact_levelled, opensim_measurement, OpenSimFoot};
+pub use refine::{Refinement, RefinementReport};
 pub use settings::{QpSolver, Settings, SettingsBuilder};
 pub use solver::{
     pose_difference, pose_step, twist_between, FootSample, FootTrajectorySolver, MeasuredFoot, Measurement,

@@ -1,6 +1,7 @@
 //! Settings of the optimisation, through a validated builder ([`SettingsBuilder::build`]).
 
 use crate::error::{OptError, Result};
+use crate::refine::Refinement;
 use osc_contact::{AndersonLaw, ContactLaw, PointKinematics, PointState, SoleLayout, SolePair};
 use osc_core::spatial::Vector3;
 
@@ -66,6 +67,9 @@ pub struct Settings {
     pub differentiation_cutoff: Option<f64>,
     /// How each SQP iteration's QP is solved. Default [`QpSolver::Dense`].
     pub qp_solver: QpSolver,
+    /// The stance-wide refinement of the per-sample solution ([`crate::refine`]); `None`: the
+    /// per-sample solution as it is. Default `None`.
+    pub refinement: Option<Refinement>,
 }
 
 /// How the solver solves each SQP iteration's QP (the same QP either way).
@@ -157,6 +161,7 @@ impl SettingsBuilder {
                 max_rotation_deviation: 0.35,
                 max_deviation_rate: Some((0.2, 2.0)),
                 qp_solver: QpSolver::Dense,
+                refinement: None,
             },
             clearance: None,
         }
@@ -232,6 +237,10 @@ impl SettingsBuilder {
         self.s.qp_solver = solver;
         self
     }
+    pub fn refinement(mut self, refinement: Option<Refinement>) -> Self {
+        self.s.refinement = refinement;
+        self
+    }
 
     pub fn build(self) -> Result<Settings> {
         let mut s = self.s;
@@ -293,6 +302,9 @@ impl SettingsBuilder {
         }
         if let Some(value) = s.sole_pairs.iter().find_map(|p| p.invalid_value()) {
             return bad("sole_pairs", value, "forward, lateral and lift must be finite, half widths finite and ≥ 0");
+        }
+        if let Some((name, value)) = s.refinement.and_then(|r| r.invalid_value()) {
+            return bad(name, value, "must be positive and finite");
         }
         s.swing_clearance = match self.clearance {
             Some(c) if c.is_finite() => c,

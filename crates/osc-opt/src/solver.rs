@@ -2,6 +2,7 @@
 
 use crate::differentiate::left_jacobian;
 use crate::error::{OptError, Result};
+use crate::refine::{refine_foot, FootProblem, RefinementReport};
 use crate::settings::{QpSolver, Settings};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
@@ -91,6 +92,8 @@ pub struct Solution {
     pub feet: Vec<Vec<FootSample>>,
     /// Wall time of the solve \[s\].
     pub wall_time: f64,
+    /// Per foot, what the stance-wide refinement did ([`Settings::refinement`]; empty without).
+    pub refinement: Vec<RefinementReport>,
 }
 
 /// What the twist of a sample is computed from.
@@ -639,7 +642,15 @@ impl FootTrajectorySolver {
             }
             feet_out.push(out);
         }
-        Ok(Solution { time: m.time.clone(), feet: feet_out, wall_time: start.elapsed().as_secs_f64() })
+        let mut refinement = Vec::new();
+        if let Some(r) = self.settings.refinement {
+            let s = &self.settings;
+            for (f, samples) in feet_out.iter_mut().enumerate() {
+                let p = FootProblem::new(&self.contact, &self.feet[f], m, f, s.stance_threshold, s.position_weight, s.rotation_weight, r);
+                refinement.push(refine_foot(&p, samples, &state)?);
+            }
+        }
+        Ok(Solution { time: m.time.clone(), feet: feet_out, wall_time: start.elapsed().as_secs_f64(), refinement })
     }
 
     /// One sample of one foot; leaves the evaluation at the solution in `self.evals[f]`.

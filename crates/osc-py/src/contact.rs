@@ -11,7 +11,7 @@ use crate::sole_pairs::read_sole_pairs;
 use numpy::{PyArray1, PyArray2};
 use osc_contact::{
     AndersonLaw, ContactError, ContactLaw, ContactModel, ContactOutput, ContactState, FootSpec, GerritsenLaw, Ground,
-    HuntCrossleyLaw, PointSpec, PointState, SoleLayout,
+    HuntCrossleyLaw, PointSpec, PointState, SoleLayout, SpringZeroUpdate,
 };
 use osc_core::spatial::{Force, Vector3};
 use osc_core::Data;
@@ -86,6 +86,7 @@ pub fn read_law(
         return Err(input_error(py, format!("{what}: unknown contact law '{name}' (known: {LAW_NAMES})")));
     }
     let mut given: Vec<(usize, Vec<f64>)> = Vec::new();
+    let mut zero: Option<SpringZeroUpdate> = None;
     if let Some(p) = parameters.filter(|p| !p.is_none()) {
         let dict = p.cast::<PyDict>().map_err(|_| {
             input_error(py, format!("{params_what}: expected a dict of law parameters, got {}", type_name(p)))
@@ -94,8 +95,15 @@ pub fn read_law(
             let key: String = key.extract().map_err(|_| {
                 input_error(py, format!("{params_what}: keys must be parameter names (str), got {}", type_name(&key)))
             })?;
+            if name == "anderson" && key == SPRING_ZERO {
+                zero = Some(read_spring_zero(py, &format!("{params_what}['{key}']"), &value)?);
+                continue;
+            }
             let Some(index) = known.iter().position(|(k, _)| *k == key) else {
-                let names: Vec<&str> = known.iter().map(|(k, _)| *k).collect();
+                let mut names: Vec<&str> = known.iter().map(|(k, _)| *k).collect();
+                if name == "anderson" {
+                    names.push(SPRING_ZERO);
+                }
                 return Err(input_error(
                     py,
                     format!("{params_what}: unknown parameter '{key}' of the {name} law (known: {})", names.join(", ")),
@@ -137,6 +145,9 @@ pub fn read_law(
                     "sliding_time_constant" => b.sliding_time_constant(v[0]),
                     _ => b.settle_velocity(v[0]),
                 };
+            }
+            if let Some(z) = zero {
+                b = b.spring_zero_update(z);
             }
             b.build().map(Into::into)
         }
@@ -196,7 +207,20 @@ fn law_parameters(law: &ContactLaw) -> Vec<(&'static str, Vec<f64>)> {
     }
 }
 
-/// `law_parameters(law)` as a dict: a float per scalar, a tuple per group.
+/// The Anderson law's set-point rule key of `law_parameters`: "total" (METHOD §6, default) or
+/// "elastic" (Simbody's).
+const SPRING_ZERO: &str = "spring_zero";
+
+fn read_spring_zero(py: Python<'_>, what: &str, value: &Bound<'_, PyAny>) -> PyResult<SpringZeroUpdate> {
+    match value.extract::<String>().as_deref() {
+        Ok("total") => Ok(SpringZeroUpdate::Total),
+        Ok("elastic") => Ok(SpringZeroUpdate::Elastic),
+        _ => Err(input_error(py, format!("{what}: expected 'total' (METHOD §6) or 'elastic' (Simbody), got {value}"))),
+    }
+}
+
+/// `law_parameters(law)` as a dict: a float per scalar, a tuple per group (and the Anderson
+/// law's `spring_zero` rule by name).
 pub fn law_parameters_dict<'py>(py: Python<'py>, law: &ContactLaw) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     for (name, values) in law_parameters(law) {
@@ -205,6 +229,13 @@ pub fn law_parameters_dict<'py>(py: Python<'py>, law: &ContactLaw) -> PyResult<B
         } else {
             d.set_item(name, PyTuple::new(py, values)?)?;
         }
+    }
+    if let ContactLaw::Anderson(l) = law {
+        let rule = match l.spring_zero_update() {
+            SpringZeroUpdate::Total => "total",
+            SpringZeroUpdate::Elastic => "elastic",
+        };
+        d.set_item(SPRING_ZERO, rule)?;
     }
     Ok(d)
 }

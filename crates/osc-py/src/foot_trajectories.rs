@@ -8,6 +8,7 @@ use crate::contact::{law_name, read_law};
 use crate::errors::{contact_error, detach_and_map, input_error, io_error, opt_error, type_name};
 use crate::model::PyModel;
 use crate::opensim::{read_time_range, Loads, Motion, PyTable};
+use crate::refinement::read_refinement;
 use crate::sole_pairs::read_sole_pairs;
 use crate::track::control_error;
 use numpy::{PyArray1, PyArray2, PyArray3, PyArray4};
@@ -27,7 +28,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The keys of the `settings` dict.
-const SETTING_KEYS: [&str; 23] = [
+const SETTING_KEYS: [&str; 24] = [
     "position_weight",
     "rotation_weight",
     "force_tolerance",
@@ -49,6 +50,7 @@ const SETTING_KEYS: [&str; 23] = [
     "sole_pairs",
     "differentiation_cutoff",
     "qp_solver",
+    "refinement",
     "lowpass_hz",
     "ground_height",
 ];
@@ -165,6 +167,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 "sole_depth" => b = b.sole_depth(number(py, k, &value)?),
                 "sole_pairs" => b = b.sole_pairs(read_sole_pairs(py, &format!("settings['{k}']"), &value)?),
                 "differentiation_cutoff" => b = b.differentiation_cutoff(optional_number(py, k, &value)?),
+                "refinement" => b = b.refinement(read_refinement(py, "settings['refinement']", &value)?),
                 "qp_solver" => {
                     let name: String = value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected \"dense\" or \"clarabel\"")))?;
                     b = b.qp_solver(match name.as_str() {

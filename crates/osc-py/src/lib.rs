@@ -17,6 +17,7 @@ mod foot_trajectories;
 mod functions;
 mod model;
 mod opensim;
+mod refinement;
 mod sole_pairs;
 mod track;
 

@@ -6,6 +6,7 @@ use crate::model::PyModel;
 use crate::opensim::{as_path, load_external, read_time_range, PyExternalLoads, PyTable};
 use numpy::{PyArray1, PyArray2};
 use crate::contact::read_law;
+use crate::refinement::read_refinement;
 use crate::sole_pairs::read_sole_pairs;
 use osc_control::{ControlError, ControllerSettings, CoordinateGains, ExpectedWrench, JointTracking, TrackSettings, TrackingResult};
 use osc_core::spatial::Vector3;
@@ -33,7 +34,7 @@ pub fn control_error(py: Python<'_>, e: ControlError) -> PyErr {
     }
 }
 
-const SETTING_KEYS: [&str; 23] = [
+const SETTING_KEYS: [&str; 24] = [
     "belt_velocity",
     "ground_height",
     "sample_rate",
@@ -57,6 +58,7 @@ const SETTING_KEYS: [&str; 23] = [
     "reference_load_weight",
     "reference_transition",
     "distal_joint_kp",
+    "refinement",
 ];
 
 /// `TrackSettings` from the `settings` dict (None: the defaults). Unknown keys, wrong types and
@@ -168,6 +170,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 b.reference_transition(window, weight)
             }
             "distal_joint_kp" => b.distal_joint_kp(if value.is_none() { None } else { Some(num(&value)?) }),
+            "refinement" => b.refinement(read_refinement(py, "settings['refinement']", &value)?),
             other => {
                 return Err(input_error(py, format!("settings: unknown key '{other}' (known: {})", SETTING_KEYS.join(", "))));
             }

@@ -133,6 +133,24 @@ def test_inputs_as_objects_and_defaults(subject01: tuple[osc.Model, Path]) -> No
     assert np.isfinite(r.position).all()
 
 
+def test_refined_feet_are_smooth_and_keep_the_force(subject01: tuple[osc.Model, Path], stride: osc.FootTrajectories) -> None:
+    """settings['refinement'] with the Anderson law's Simbody set-point rule: the feet's second
+    differences in stance drop more than tenfold, the force residual stays below 1 % BW (as
+    tests/opt_subject01.rs)."""
+    model, folder = subject01
+    settings = {**SETTINGS, "law_parameters": {"spring_zero": "elastic"}, "refinement": True}
+    r = osc.optimal_foot_trajectories(model, folder / "subject01_walk1_ik.mot", folder / "subject01_walk1_grf.xml", settings, time_range=(0.5, STRIDE[1]))
+    bw = MASS * 9.80665
+
+    def shake(x: osc.FootTrajectories, f: int, stance: np.ndarray) -> float:
+        return float(np.sqrt(np.mean(np.sum(np.diff(x.position[f], 2, axis=0)[stance[1:-1]] ** 2, axis=1))))
+
+    for f in range(2):
+        stance = r.stance[f] & (r.time >= STRIDE[0] - 1e-9)
+        assert shake(r, f, stance) < 0.1 * shake(stride, f, stance), (f, shake(r, f, stance), shake(stride, f, stance))
+        assert np.sqrt(np.mean(np.sum(r.force_residual[f][stance] ** 2, axis=1))) <= 0.01 * bw
+
+
 def test_settings_errors(subject01: tuple[osc.Model, Path]) -> None:
     model, folder = subject01
     ik, grf = folder / "subject01_walk1_ik.mot", folder / "subject01_walk1_grf.xml"
@@ -154,6 +172,10 @@ def test_settings_errors(subject01: tuple[osc.Model, Path]) -> None:
         (osc.InputError, "setting ground_height = inf: must be finite", {"ground_height": float("inf")}),
         (osc.InputError, "settings['level_soles_at'][1]: 3 s is outside the analysed range", {"level_soles_at": [0.95, 3.0]}),
         (osc.InputError, "settings: expected a dict, got list", ["belt_velocity"]),
+        (osc.InputError, "settings['refinement']: unknown field 'speed'", {"refinement": {"speed": 1.0}}),
+        (osc.InputError, "settings['refinement']: expected True, None or a dict", {"refinement": "yes"}),
+        (osc.InputError, "setting `refinement.moment_scale` = 0 is invalid", {"refinement": {"moment_scale": 0.0}}),
+        (osc.InputError, "settings['law_parameters']['spring_zero']: expected 'total' (METHOD §6) or 'elastic'", {"law_parameters": {"spring_zero": "simbody"}}),
     ]
     for kind, message, settings in cases:
         with pytest.raises(kind, match="^" + re.escape(message)):

@@ -518,7 +518,8 @@ def track(
       ``expected_wrench`` ("measured": the measured GRF fed forward, METHOD §3; "model": the
       contact model's at the current state);
     - reference and step: ``reference_load_weight``, ``reference_transition`` (window s, weight),
-      ``substeps``.
+      ``substeps``; ``refinement`` (the optimal feet's stance-wide refinement, as
+      ``optimal_foot_trajectories``').
 
     Raises ``InputError`` for inputs that do not fit (naming the key), ``NumericalError`` when the
     simulation diverges (with the time and cause).
@@ -687,7 +688,9 @@ class ContactModel:
     moving belt) and contact points on the feet; immutable once built.
 
     ``law`` by name with its published defaults (see ``_LawName``), changed by
-    ``law_parameters``. ``feet``: None for the two feet of an OpenSim gait model ("right" on
+    ``law_parameters`` (the Anderson law also takes ``spring_zero``: "total", METHOD §6's
+    set-point rule, default, or "elastic", Simbody's, which moves continuously with the feet).
+    ``feet``: None for the two feet of an OpenSim gait model ("right" on
     ``calcn_r``/``toes_r``, "left" on ``calcn_l``/``toes_l``, the default 8-point sole layout
     ``sole_depth`` [m] below the calcaneus origin, sphere centres lifted by the radius), or a dict
     {foot name: ``_Foot``}. ``ground_height`` [m] along −g, ``belt_velocity`` [m/s] (tangential),
@@ -887,7 +890,11 @@ def optimal_foot_trajectories(
     0.05 N per point], ``max_position_deviation`` [0.05 m], ``max_rotation_deviation``
     [0.35 rad], ``max_deviation_rate`` [[0.2 m/s, 2 rad/s] or None], ``wrench_penalty`` [None or
     [N, N·m]], ``sole_depth`` [0.055 m], ``sole_pairs`` [``_SolePairs``, the default flat sole],
-    ``differentiation_cutoff`` [20 Hz or None],
+    ``differentiation_cutoff`` [20 Hz or None], ``refinement`` [None; True for the defaults, or
+    a dict of ``force_scale`` [1 N], ``moment_scale`` [1 N·m], ``acceleration_scale`` [30 m/s²],
+    ``deviation_scale`` [0.05 m], ``margin`` [30 samples], ``max_iterations`` [40]: all samples
+    of each foot smoothed at once with the wrench kept; best with the Anderson law's
+    ``spring_zero`` "elastic"],
     ``qp_solver`` ["dense": exact dense steps, Clarabel where they do not settle; "clarabel":
     every QP by Clarabel, the same solution ~20× slower], ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
     ``level_soles_at`` [None, or the times (right, left) of a foot-flat sample at which each
