@@ -55,21 +55,25 @@ impl BandMatrix {
     /// the first non-positive pivot `i` (the matrix is then left partly factored).
     pub fn factor(&mut self) -> Result<(), usize> {
         let (n, w) = (self.n, self.w);
+        let stride = w + 1;
         for i in 0..n {
+            let oi = i * stride;
             for j in i.saturating_sub(w)..=i {
-                let mut s = self.a[self.idx(i, j)];
-                for k in i.saturating_sub(w).max(j.saturating_sub(w))..j {
-                    s -= self.a[self.idx(i, k)] * self.a[self.idx(j, k)];
-                }
+                let oj = j * stride;
+                // Σ_k L(i,k) L(j,k) over k ∈ [max(i, j) − w, j): row i holds (i, i−d) at oi + d,
+                // so both runs are contiguous from k = j − 1 down.
+                let k0 = i.saturating_sub(w);
+                let len = j - k0;
+                let (ri, rj) = (&self.a[oi + i - j + 1..oi + i - j + 1 + len], &self.a[oj + 1..oj + 1 + len]);
+                let dot: f64 = ri.iter().zip(rj).map(|(x, y)| x * y).sum();
+                let s = self.a[oi + i - j] - dot;
                 if i == j {
                     if !(s > 0.0 && s.is_finite()) {
                         return Err(i);
                     }
-                    let k = self.idx(i, i);
-                    self.a[k] = s.sqrt();
+                    self.a[oi] = s.sqrt();
                 } else {
-                    let k = self.idx(i, j);
-                    self.a[k] = s / self.a[self.idx(j, j)];
+                    self.a[oi + i - j] = s / self.a[oj];
                 }
             }
         }

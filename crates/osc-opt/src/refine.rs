@@ -208,18 +208,14 @@ impl<'a> FootProblem<'a> {
         Ok(self.objective(x, evals))
     }
 
-    /// Evaluates every sample of `x` with the given per-sample states (derivatives if asked) and
-    /// returns `Φ`.
-    pub fn evaluate_frozen(&self, x: &[Se3], evals: &mut [FootEvaluation], states: &[ContactState], derivatives: bool) -> Result<f64> {
+    /// The derivatives of every sample's wrench at `x` into `evals`, which a [`roll`](Self::roll)
+    /// along `x` filled (the states it recorded are held fixed).
+    pub fn derivatives(&self, x: &[Se3], evals: &mut [FootEvaluation], states: &[ContactState]) -> Result<()> {
         for k in 0..x.len() {
             let v = self.twist(x, k);
-            let about = WrenchPoint::World(self.about[k]);
-            self.foot.evaluate_wrench(self.contact, &x[k], &v, &states[k], about, &mut evals[k])?;
-            if derivatives {
-                self.foot.evaluate_derivatives(self.contact, &x[k], &v, &states[k], about, &mut evals[k])?;
-            }
+            self.foot.evaluate_derivatives(self.contact, &x[k], &v, &states[k], WrenchPoint::World(self.about[k]), &mut evals[k])?;
         }
-        Ok(self.objective(x, evals))
+        Ok(())
     }
 
     fn objective(&self, x: &[Se3], evals: &[FootEvaluation]) -> f64 {
@@ -326,7 +322,7 @@ pub(crate) fn refine_foot(p: &FootProblem, samples: &mut [FootSample], state: &C
     let mut accepted = 0;
     let mut mu = 1e-6;
     for _ in 0..p.settings.max_iterations {
-        p.evaluate_frozen(&x, &mut evals, &states, true)?;
+        p.derivatives(&x, &mut evals, &states)?;
         p.assemble(&x, &evals, &mut h, &mut g);
         let diag: Vec<f64> = (0..6 * n).map(|i| h.get(i, i)).collect();
         let mut improved = false;
