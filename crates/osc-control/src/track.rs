@@ -61,9 +61,8 @@ pub fn track(
     let measurement = measurement_of(model, &coordinates.splines, &grf, &foot_specs, (s0, a1), &opt)?;
     let belt_estimate = belt_of(&measurement, &ground, &opt, settings.estimate_belt)?;
     if let (true, Some(e)) = (settings.estimate_belt, belt_estimate) {
-        opt.belt_velocity = e.velocity;
+        opt.belt_velocity = e.velocity; // the contact models below put it on the ground
     }
-    let ground = ground.with_belt_velocity(opt.belt_velocity)?;
     let (contact, rigid_feet) = if settings.level_soles {
         let flat: Vec<Se3> = foot_flat_poses(&measurement, &up)?.into_iter().map(|(_, x)| x).collect();
         opensim_contact_levelled(model, &opt, ground, &flat)?

@@ -31,9 +31,9 @@
 use crate::banded::BandMatrix;
 use crate::differentiate::left_jacobian;
 use crate::error::{OptError, Result};
-use crate::solver::{pose_difference, pose_step, twist_between, FootSample, Measurement};
+use crate::solver::{measured_sample, pose_difference, pose_step, twist_between, FootSample, Measurement};
 use nalgebra::{Matrix3, Matrix6, Vector6};
-use osc_contact::{ContactModel, ContactState, FootEvaluation, GroundReaction, RigidFoot, WrenchPoint};
+use osc_contact::{ContactModel, ContactState, FootEvaluation, RigidFoot, WrenchPoint};
 use osc_core::spatial::{Motion, Se3, Vector3};
 
 /// Length that makes a rotation comparable to a translation \[m/rad\] (as the SQP's trust box).
@@ -144,13 +144,10 @@ impl<'a> FootProblem<'a> {
         settings: Refinement,
     ) -> Self {
         let mf = &m.feet[f];
-        let ground = contact.ground();
         let n = m.time.len();
         let (mut stance, mut about, mut target) = (vec![false; n], Vec::with_capacity(n), Vec::with_capacity(n));
         for k in 0..n {
-            let grf = GroundReaction::from_wrench(ground, &mf.wrenches[k], contact.cop_threshold(), &mf.poses[k].trans);
-            let st = grf.normal_force > stance_threshold;
-            let p = if st { grf.cop } else { ground.project(&mf.poses[k].trans) };
+            let (_, st, p) = measured_sample(contact, &mf.wrenches[k], &mf.poses[k], stance_threshold);
             stance[k] = st;
             about.push(p);
             target.push(if st { mf.wrenches[k].at_point(&p).to_vector() } else { Vector6::zeros() });

@@ -499,6 +499,17 @@ pub struct FootTrajectorySolver {
     trials: Vec<FootEvaluation>,
 }
 
+/// One measured sample as the wrench equations see it: its force-plate summary, stance (normal
+/// force above `stance_threshold`), and the point the wrench is taken about (the measured COP in
+/// stance, the measured foot's projection on the ground in swing).
+pub(crate) fn measured_sample(contact: &ContactModel, wrench: &Force, measured: &Se3, stance_threshold: f64) -> (GroundReaction, bool, Vector3<f64>) {
+    let ground = contact.ground();
+    let grf = GroundReaction::from_wrench(ground, wrench, contact.cop_threshold(), &measured.trans);
+    let stance = grf.normal_force > stance_threshold;
+    let about = if stance { grf.cop } else { ground.project(&measured.trans) };
+    (grf, stance, about)
+}
+
 /// `[p − p_ref; log(R R_refᵀ)]`: the world-aligned difference of two poses.
 pub fn pose_difference(x: &Se3, reference: &Se3) -> Vector6<f64> {
     let dp = x.trans - reference.trans;
@@ -668,9 +679,7 @@ impl FootTrajectorySolver {
         let s = &self.settings;
         let ground = *self.contact.ground();
         let n = *ground.normal();
-        let measured_grf = GroundReaction::from_wrench(&ground, wrench, self.contact.cop_threshold(), &measured.trans);
-        let stance = measured_grf.normal_force > s.stance_threshold;
-        let about = if stance { measured_grf.cop } else { ground.project(&measured.trans) };
+        let (measured_grf, stance, about) = measured_sample(&self.contact, wrench, measured, s.stance_threshold);
         let target = wrench.at_point(&about).to_vector();
         let (wp, wr) = (s.position_weight, s.rotation_weight);
         let h = Vector6::new(wp, wp, wp, wr, wr, wr);
