@@ -251,6 +251,28 @@ fn integrate_and_difference_are_inverse() {
     });
 }
 
+/// `q ⊕ 0 = q` bit for bit (the free flyer's quaternion is multiplied by the exact identity,
+/// not rebuilt from a rotation matrix), and a long walk of small steps keeps the quaternion's
+/// norm to rounding without renormalising.
+#[test]
+fn integrate_by_zero_is_the_identity_and_keeps_the_quaternion_norm() {
+    for_each_state(|name, model, _, q, v, _| {
+        let mut q1 = vec![0.0; model.nq()];
+        integrate(model, q, &vec![0.0; model.nv()], &mut q1).unwrap();
+        assert_eq!(q1, q, "{name}: q ⊕ 0");
+        let mut qk = q.to_vec();
+        let step: Vec<f64> = v.iter().map(|x| x * 1e-3).collect();
+        for _ in 0..10_000 {
+            integrate(model, &qk.clone(), &step, &mut qk).unwrap();
+        }
+        for j in model.joints().iter().filter(|j| j.kind == osc::core::JointKind::FreeFlyer) {
+            let n0: f64 = q[j.idx_q + 3..j.idx_q + 7].iter().map(|x| x * x).sum::<f64>().sqrt();
+            let n1: f64 = qk[j.idx_q + 3..j.idx_q + 7].iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((n1 - n0).abs() < 1e-12, "{name}: quaternion norm {n0} → {n1} after 10⁴ steps");
+        }
+    });
+}
+
 #[test]
 fn passive_gravity_free_simulation_conserves_energy() {
     let dt: f64 = 1e-4;

@@ -142,13 +142,23 @@ impl JointKind {
     }
 
     /// `q ⊕ v`: the configuration reached from `q` after moving with constant velocity `v` for a
-    /// unit time. Free flyer: `pose · exp6(v)` (v a local twist), as Pinocchio.
+    /// unit time. Free flyer: `pose · exp6(v)` (v a local twist), as Pinocchio. Its quaternion is
+    /// the product `q ⊗ exp(ω/2)`, not renormalised: it keeps the input's norm to rounding (and
+    /// every use normalises), so that `q ⊕ 0 = q` exactly and steps do not flip its sign.
     pub fn integrate(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
         match self {
             JointKind::FreeFlyer => {
-                let pose = self.transform(q);
-                let step = exp6(&Motion::from_slice(v));
-                write_pose(&(pose * step), out);
+                let (nu, w) = (Vector3::new(v[0], v[1], v[2]), Vector3::new(v[3], v[4], v[5]));
+                let shift = quaternion_matrix(&q[3..7]) * (so3_left_jacobian(&w) * nu);
+                for k in 0..3 {
+                    out[k] = q[k] + shift[k];
+                }
+                let d = half_angle_quaternion(&w);
+                let (x, y, z, s) = (q[3], q[4], q[5], q[6]);
+                out[3] = s * d[0] + x * d[3] + y * d[2] - z * d[1];
+                out[4] = s * d[1] - x * d[2] + y * d[3] + z * d[0];
+                out[5] = s * d[2] + x * d[1] - y * d[0] + z * d[3];
+                out[6] = s * d[3] - x * d[0] - y * d[1] - z * d[2];
             }
             _ => {
                 for k in 0..q.len() {
@@ -272,6 +282,16 @@ pub fn write_pose(m: &Se3, out: &mut [f64]) {
     out[4] = s * qv.j;
     out[5] = s * qv.k;
     out[6] = s * qv.w;
+}
+
+/// The unit quaternion `[sin(θ/2) w/θ, cos(θ/2)]` (scalar last) of the rotation `exp3(w)`,
+/// `θ = |w|`; exactly the identity at `w = 0`.
+fn half_angle_quaternion(w: &Vector3<f64>) -> [f64; 4] {
+    let t2 = w.norm_squared();
+    let t = t2.sqrt();
+    // sin(θ/2)/θ and cos(θ/2), by their Taylor series where θ is small.
+    let (s, c) = if t < 1e-4 { (0.5 - t2 / 48.0, 1.0 - t2 / 8.0) } else { ((0.5 * t).sin() / t, (0.5 * t).cos()) };
+    [s * w.x, s * w.y, s * w.z, c]
 }
 
 /// The left Jacobian of SO(3) at `w`, `V = 1 + (1 − cos θ)/θ² [w]× + (θ − sin θ)/θ³ [w]×²`,
