@@ -176,18 +176,31 @@ fn run_with(refined: bool) -> Option<(Solution, Vec<Figures>)> {
         // Sliding: per point, the displacement relative to the belt accumulated while loaded (> 10 N).
         let npts = samples[0].points.len();
         let mut slide_max = 0.0f64;
+        let (kt, ct) = match &settings.law {
+            ContactLaw::Anderson(l) => (l.shear_stiffness(), l.shear_viscosity()),
+            _ => (f64::INFINITY, 0.0),
+        };
+        let stretch = |p: &PointContact| if p.force.saturated { -p.force.tangential / kt } else { -(p.force.tangential + p.kinematics.slip * ct) / kt };
+        let (mut setpoint_max, mut elastic_max) = (0.0f64, 0.0f64);
         for i in 0..npts {
             let mut d = Vector3::zeros();
+            let mut s0 = None;
             for s in &samples {
                 let p = &s.points[i];
                 if p.force.normal > 10.0 {
                     d += p.kinematics.slip * dt;
                     slide_max = slide_max.max(d.norm());
+                    let s_now = stretch(p);
+                    let e = s_now - *s0.get_or_insert(s_now);
+                    elastic_max = elastic_max.max(e.norm());
+                    setpoint_max = setpoint_max.max((d - e).norm());
                 } else {
                     d = Vector3::zeros();
+                    s0 = None;
                 }
             }
         }
+        println!("{name}: of the slide (estimated from the point forces): shear-spring stretch change max {:.2} mm, set-point travel max {:.2} mm", elastic_max * 1e3, setpoint_max * 1e3);
         if std::env::var("OSC_TRACE").is_ok() {
             for (k, s) in samples.iter().enumerate().filter(|(k, s)| s.stance && (k % 6 == 0 || *k < 30)) {
                 println!(

@@ -135,10 +135,11 @@ fn run(builder: TrackSettingsBuilder) -> Option<TrackingResult> {
     Some(r)
 }
 
-const KEYS: [&str; 18] = [
+const KEYS: [&str; 19] = [
     "foot_position_rms_mm",
     "foot_orientation_rms_deg",
     "sliding_max_mm",
+    "set_point_sliding_max_mm",
     "penetration_excess_max_mm",
     "grf_force_rms_percent_bw",
     "cop_rms_mm",

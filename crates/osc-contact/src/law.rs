@@ -106,6 +106,14 @@ impl ContactLaw {
         }
     }
 
+    /// The law's shear force comes from a spring to a set point that moves only where friction
+    /// limits the force (Anderson), so a loaded point's displacement relative to the belt splits
+    /// into the spring's stretch and the set point's own sliding. The other laws make their
+    /// friction from the slip velocity: every displacement is sliding.
+    pub fn has_shear_set_point(&self) -> bool {
+        matches!(self, ContactLaw::Anderson(_))
+    }
+
     /// The force at one point.
     #[inline]
     pub fn force(&self, k: &PointKinematics, state: &PointState) -> PointForce {

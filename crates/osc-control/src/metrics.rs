@@ -4,7 +4,7 @@
 
 use crate::error::ControlError;
 use crate::track_settings::TrackSettings;
-use crate::tracking_result::TrackingResult;
+use crate::tracking_result::{PointSample, TrackingResult};
 use osc_contact::{ContactLaw, PointKinematics, PointState};
 use osc_core::spatial::{log3, Vector3};
 use serde_json::{json, Map, Value};
@@ -98,6 +98,33 @@ fn intervals(time: &[f64], on: &[bool]) -> Vec<[f64; 2]> {
     out
 }
 
+/// The largest displacement of a contact point relative to the belt, accumulated while it is
+/// loaded (normal force above `loaded`; from zero at each loading), over `points[k][i]` (sample
+/// `k` every `h` seconds, point `i`); and of it, the largest that the point's shear set point
+/// travelled relative to the belt: the sliding friction allowed, the rest being the spring's
+/// stretch. Without a set point (`has_set_point` false) the law slides by all of it.
+fn sliding(points: &[Vec<PointSample>], loaded: f64, h: f64, belt: &Vector3<f64>, has_set_point: bool) -> (f64, f64) {
+    let npts = points.first().map_or(0, |p| p.len());
+    let (mut slide, mut set_point_slide) = (0.0f64, 0.0f64);
+    for i in 0..npts {
+        let (mut d, mut d_set) = (Vector3::zeros(), Vector3::zeros());
+        for k in 0..points.len() {
+            let p = &points[k][i];
+            if p.normal_force > loaded {
+                d += p.slip * h;
+                if k > 0 && points[k - 1][i].normal_force > loaded {
+                    d_set += p.set_point - points[k - 1][i].set_point - belt * h;
+                }
+                slide = slide.max(d.norm());
+                set_point_slide = set_point_slide.max(if has_set_point { d_set.norm() } else { d.norm() });
+            } else {
+                (d, d_set) = (Vector3::zeros(), Vector3::zeros());
+            }
+        }
+    }
+    (slide, set_point_slide)
+}
+
 pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSettings) -> Result<Value, ControlError> {
     let range = r.analysed();
     if range.is_empty() {
@@ -107,6 +134,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
     let g = 9.80665;
     let bw = r.body_mass * g;
     let loaded = settings.loaded_point_threshold;
+    let belt = r.belt_velocity;
     let time = &r.time[range.clone()];
 
     let mut per_foot: Vec<(&str, Map<String, Value>)> = [
@@ -115,6 +143,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
         "foot_orientation_rms_deg",
         "foot_orientation_max_deg",
         "sliding_max_mm",
+        "set_point_sliding_max_mm",
         "penetration_excess_max_mm",
         "penetration_max_mm",
         "grf_force_rms_n",
@@ -135,21 +164,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
             .map(|k| log3(&(foot.optimal[k].rot * foot.simulated[k].rot.transpose())).norm().to_degrees())
             .collect();
         let dev: Vec<f64> = range.clone().map(|k| (foot.optimal[k].trans - foot.measured[k].trans).norm() * 1e3).collect();
-        // Sliding: each point's displacement relative to the belt, accumulated while loaded.
-        let npts = foot.points.first().map_or(0, |p| p.len());
-        let mut slide = 0.0f64;
-        for i in 0..npts {
-            let mut d = Vector3::zeros();
-            for k in range.clone() {
-                let p = &foot.points[k][i];
-                if p.normal_force > loaded {
-                    d += p.slip * h;
-                    slide = slide.max(d.norm());
-                } else {
-                    d = Vector3::zeros();
-                }
-            }
-        }
+        let (slide, set_point_slide) = sliding(&foot.points[range.clone()], loaded, h, &belt, law.has_shear_set_point());
         // Penetration beyond what the law needs to carry the measured load on the loaded points.
         let (mut excess, mut deepest) = (0.0f64, 0.0f64);
         for k in range.clone().filter(|&k| foot.stance[k]) {
@@ -176,6 +191,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
             rms(rot.iter().copied()),
             max_abs(rot.iter().copied()),
             Some(slide * 1e3),
+            Some(set_point_slide * 1e3),
             Some(excess.max(0.0) * 1e3),
             Some(deepest * 1e3),
             f_rms,
@@ -346,6 +362,33 @@ mod tests {
         assert!((rms([3.0, 4.0].into_iter()).unwrap() - (12.5f64).sqrt()).abs() < 1e-15);
         assert_eq!(max_abs([-3.0, 2.0].into_iter()), Some(3.0));
         assert_eq!(intervals(&[0.0, 1.0, 2.0, 3.0], &[false, true, true, false]), vec![[1.0, 2.0]]);
+    }
+
+    /// A point loaded for four samples on a belt at −1 m/s: it rides with the belt while its
+    /// spring stretches 2 mm (its set point rides too), then slides 3 mm with its set point.
+    #[test]
+    fn sliding_splits_into_stretch_and_set_point_travel() {
+        let (h, belt) = (0.01, Vector3::new(-1.0, 0.0, 0.0));
+        let sample = |k: usize, load: f64, slip: f64, set_point_shift: f64| PointSample {
+            position: Vector3::zeros(),
+            height: 0.0,
+            normal_force: load,
+            slip: Vector3::new(slip, 0.0, 0.0),
+            set_point: belt * (h * k as f64) + Vector3::new(set_point_shift, 0.0, 0.0),
+        };
+        // Stretch: 2 mm over the first two steps (slip 0.1 m/s), the set point fixed on the belt;
+        // then 3 mm of sliding (slip 0.3 m/s over one step) that the set point follows.
+        let points: Vec<Vec<PointSample>> = vec![
+            vec![sample(0, 0.0, 0.0, 0.0)],
+            vec![sample(1, 100.0, 0.1, 0.0)],
+            vec![sample(2, 100.0, 0.1, 0.0)],
+            vec![sample(3, 100.0, 0.3, 0.003)],
+            vec![sample(4, 0.0, 0.0, 0.003)],
+        ];
+        let (all, set_point) = sliding(&points, 10.0, h, &belt, true);
+        assert!((all - 0.005).abs() < 1e-15 && (set_point - 0.003).abs() < 1e-15, "{all} {set_point}");
+        // A law without a set point slides by all of it.
+        assert_eq!(sliding(&points, 10.0, h, &belt, false), (all, all));
     }
 
     #[test]

@@ -444,11 +444,13 @@ impl Recorder {
             self.points[f].push(
                 out.points[foot.points.clone()]
                     .iter()
-                    .map(|p| PointSample {
+                    .zip(&sim.contact_state.points[foot.points.clone()])
+                    .map(|(p, state)| PointSample {
                         position: p.position,
                         height: p.kinematics.height,
                         normal_force: p.force.normal,
                         slip: p.kinematics.slip,
+                        set_point: state.set_point,
                     })
                     .collect(),
             );

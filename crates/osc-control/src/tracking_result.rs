@@ -16,6 +16,10 @@ pub struct PointSample {
     pub normal_force: f64,
     /// Tangential velocity relative to the belt \[m/s\].
     pub slip: Vector3<f64>,
+    /// The contact state's set point of the point's shear spring (world, on the plane) \[m\]:
+    /// the Anderson law moves it (relative to the belt) only where friction limits the force.
+    /// The other laws carry it with the belt.
+    pub set_point: Vector3<f64>,
 }
 
 /// The time series of one foot (samples as [`TrackingResult::time`]).

@@ -39,7 +39,7 @@ def metrics() -> dict[str, Any]:
         "bodies": [{"name": n, "parent": p} for n, p in BODIES], "stance": STANCE,
         "foot_position_rms_mm": per(FEET, 0.8), "foot_position_max_mm": per(FEET, 2.4),
         "foot_orientation_rms_deg": per(FEET, 0.3), "foot_orientation_max_deg": per(FEET, 1.1),
-        "sliding_max_mm": per(FEET, 1.2), "penetration_excess_max_mm": per(FEET, 0.4),
+        "sliding_max_mm": per(FEET, 1.2), "set_point_sliding_max_mm": per(FEET, 0.5), "penetration_excess_max_mm": per(FEET, 0.4),
         "grf_force_rms_n": per(FEET, 11.0), "grf_force_rms_percent_bw": per(FEET, 1.5), "cop_rms_mm": per(FEET, 6.0),
         "joint_angle_rms_deg": rms, "joint_angle_max_deg": {n: 3 * v for n, v in rms.items()},
         "joint_angle_rms_stance_deg": rms, "joint_angle_max_stance_deg": {n: 2 * v for n, v in rms.items()},

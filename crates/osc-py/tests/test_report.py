@@ -39,6 +39,7 @@ def test_every_figure_and_the_tables(tmp_path: Path) -> None:
         "foot position error vs optimal, RMS / max (mm) | 0.80 / 2.40 — met",
         "foot orientation error, RMS / max (°)",
         "sliding of loaded contact points, max (mm) | 1.20 — met",
+        "of it, the shear set point's own sliding, max (mm) | 0.50 |",
         "penetration beyond the contact law's, max (mm)",
         "GRF force error, RMS (N / % BW) | 11.00 / 1.50 — met",
         "COP error, RMS (mm)",

@@ -136,6 +136,8 @@ def _foot_rows(metrics: Mapping[str, Any], feet: list[str]) -> list[str]:
          lambda v: target(v, TARGET_FOOT_ORIENTATION_RMS_DEG), f"RMS ≤ {TARGET_FOOT_ORIENTATION_RMS_DEG:g}°"),
         ("sliding of loaded contact points, max (mm)", "sliding_max_mm", None,
          lambda v: target(v, TARGET_SLIDING_MM), f"≤ {TARGET_SLIDING_MM:g} mm"),
+        ("of it, the shear set point's own sliding, max (mm)", "set_point_sliding_max_mm", None, None,
+         "— (the rest: the shear spring's stretch)"),
         ("penetration beyond the contact law's, max (mm)", "penetration_excess_max_mm", None,
          lambda v: target(v, TARGET_PENETRATION_MM), f"≤ {TARGET_PENETRATION_MM:g} mm"),
         ("GRF force error, RMS (N / % BW)", "grf_force_rms_n", "grf_force_rms_percent_bw", None,
