@@ -477,6 +477,42 @@ fn opensim_processing_resamples_only_non_uniform_time() {
     assert!((s.eval(printed[100], 0) - x[100]).abs() < 1e-12);
 }
 
+#[test]
+fn opensim_processing_caps_the_resampling_grid_like_storage_resample() {
+    use osc::io::filter::opensim::OPENSIM_MAX_RESAMPLE_SIZE;
+    // 1200 s at 100 Hz with one 5 ms step: resampling at dtmin would take 480 000 samples of the
+    // padded span; OpenSim's Storage::resample spans it with 100 000 intervals instead.
+    let mut t = grid(120_000, 1e-2, 0.0);
+    t.insert(501, t[500] + 5e-3);
+    let p = OpenSimIdProcessing::new(&t, Some(1.0)).unwrap();
+    let span = p.padded_time().last().unwrap() - p.padded_time()[0];
+    assert!(p.resampled());
+    assert!((p.dt() - span / OPENSIM_MAX_RESAMPLE_SIZE as f64).abs() < 1e-12, "dt {}", p.dt());
+    let n = p.time().len();
+    assert!((OPENSIM_MAX_RESAMPLE_SIZE..=OPENSIM_MAX_RESAMPLE_SIZE + 2).contains(&n), "{n} grid points");
+}
+
+#[test]
+fn opensim_processing_drops_repeats_of_an_instant() {
+    use osc::io::filter::opensim::SAME_INSTANT;
+    // An integrator's output (RRA's Kinematics_q.sto): 1 ms report times with the steps in
+    // between, one of them 1.1e-13 s after a report time (subject01's RRA run has one).
+    let mut t = grid(1500, 1e-3, 0.5);
+    t.insert(101, t[100] + 6.3e-4);
+    t.insert(101, t[100] + 1.1e-13);
+    let w = 2.0 * PI;
+    let x: Vec<f64> = t.iter().map(|&ti| (w * ti).sin()).collect();
+    for cutoff in [Some(6.0), None] {
+        let p = OpenSimIdProcessing::new(&t, cutoff).unwrap();
+        assert_eq!(p.repeated_instants(), vec![101], "{cutoff:?}");
+        assert!(p.dt() > SAME_INSTANT && p.time().len() < 10 * t.len(), "{cutoff:?}: dt {}, {} grid points", p.dt(), p.time().len());
+        let s = p.spline(&x).unwrap();
+        let worst = t[10..t.len() - 10].iter().map(|&ti| (s.eval(ti, 0) - (w * ti).sin()).abs()).fold(0.0, f64::max);
+        let slope = t[10..t.len() - 10].iter().map(|&ti| (s.eval(ti, 1) - w * (w * ti).cos()).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-3 && slope < 1e-2 * w, "{cutoff:?}: value off by {worst}, slope by {slope}");
+    }
+}
+
 // ------------------------------------------------------------------------------------------
 // Errors, one by one
 // ------------------------------------------------------------------------------------------

@@ -113,6 +113,9 @@ fn the_simulation_becomes_the_measured_data_unchanged() {
 }
 
 /// The issue's criterion: joint angles within 0.1° RMS of the first pass, feet within 0.1 mm.
+/// Beyond the optimal feet (the ignore reason), the paper's PD tracking cannot meet it: the first
+/// pass's joint torques come from its lag behind the measured angles, and the second pass lags the
+/// first pass's angles the same way (BENCHMARKS.md, "Self-consistency", 2026-12-22).
 #[test]
 #[ignore = "not met: the second pass differs from the first by 1.2–6.5° RMS per joint angle (subtalar_r 6.5°, \
             subtalar_l 6.1°, hip_rotation_r 3.4°, hip_adduction_l 3.3°, pelvis list 3.0°) and by 4.6 / 5.4 mm RMS in the \

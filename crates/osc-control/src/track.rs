@@ -200,6 +200,7 @@ pub fn track(
         feet,
         body_origins: rec.body_origins,
         inverse_dynamics: id,
+        motion_repeated_instants: coordinates.processing.repeated_instants().iter().map(|&i| coordinates.processing.input_time()[i]).collect(),
         optimal_feet_unconverged: solution
             .feet
             .iter()

@@ -86,6 +86,9 @@ pub struct TrackingResult {
     pub body_origins: Vec<Vec<Vector3<f64>>>,
     /// Inverse dynamics of the same filtered data with the measured loads (OpenSim ID columns).
     pub inverse_dynamics: Table,
+    /// Times of the motion's samples dropped as repeats of the instant before them (less than
+    /// [`osc_io::filter::opensim::SAME_INSTANT`] later: an integrator's output, such as RRA's) \[s\].
+    pub motion_repeated_instants: Vec<f64>,
     /// Samples whose optimal-foot solve did not converge, per foot.
     pub optimal_feet_unconverged: Vec<usize>,
     /// Simulation steps whose task-space inverse needed regularisation (smallest pivot of

@@ -43,6 +43,33 @@ def test_track_subject01_returns_arrays_metrics_and_files(subject01: tuple[osc.M
     assert q.in_degrees and "knee_angle_r" in q.labels
 
 
+def test_track_needs_only_the_files_of_another_trial(subject01: tuple[osc.Model, Path]) -> None:
+    """Issue 6's "another trial needs no code change, only its files": RRA's adjusted model with
+    RRA's Kinematics_q.sto (an integrator's output: 1 ms report times and the steps between them,
+    one of which ends 1.1e-13 s after a report time; it is dropped as a repeat of that instant and
+    reported), and the IK trial's left stride (heel strike 1.245 s to 2.459 s). The feet follow
+    their optimal trajectories within the issue's 2 mm and 1°, and the knee and ankle torques
+    correlate with inverse dynamics as on the right stride."""
+    model, folder = subject01
+    loads = folder / "subject01_walk1_grf.xml"
+    belt = {"belt_velocity": [-1.13, 0.0, 0.0]}
+    adjusted = osc.Model.from_osim(folder / "reference" / "models" / "subject01_simbody_adjusted.osim", lock=LUMBAR)
+    rra = folder / "reference" / "rra" / "subject01_walk1_RRA_Kinematics_q.sto"
+    runs = {
+        "rra": osc.track(adjusted, rra, loads, settings=belt, time_range=(0.618, 1.852)).metrics,
+        "left stride": osc.track(model, folder / "subject01_walk1_ik.mot", loads, settings=belt, time_range=(1.245, 2.459)).metrics,
+    }
+    repeats = runs["rra"]["motion_repeated_instants_s"]
+    assert len(repeats) == 1 and 0.5 < repeats[0] < 2.0, repeats
+    assert runs["left stride"]["motion_repeated_instants_s"] == []
+    for name, m in runs.items():
+        for foot in ("calcn_r", "calcn_l"):
+            assert m["foot_position_rms_mm"][foot] <= 2.0 and m["foot_orientation_rms_deg"][foot] <= 1.0, (name, foot)
+        corr = m["torque_correlation_vs_id"]
+        coordinates = ["ankle_angle_r", "ankle_angle_l"] + (["knee_angle_r", "knee_angle_l"] if name == "rra" else [])
+        assert all(corr[c] >= 0.9 for c in coordinates), (name, {c: corr[c] for c in coordinates})
+
+
 def test_track_reads_the_belt_or_refuses_a_treadmill_trial_without_it(subject01: tuple[osc.Model, Path]) -> None:
     """belt_velocity 'estimate' reads subject01's belt from the loaded feet (about −1.15 m/s;
     its README says about −1.13); with no belt at all the treadmill trial is refused."""

@@ -20,6 +20,14 @@
 //!    t = t_first, t_first + dtmin, … (accumulated by repeated addition) while t ≤ t_last. Then each
 //!    column goes through `Signal::LowpassIIR(dtmin, fc, …)` ([`opensim_lowpass_iir`]: 3rd-order
 //!    Butterworth, forward then backward, first three samples of each pass copied).
+//!    `Storage::resample` caps the grid at `MAX_RESAMPLE_SIZE` = 100 000 intervals: where
+//!    `(t_last − t_first)/dtmin` exceeds it, it resamples (and filters) at `(t_last −
+//!    t_first)/100 000` instead, with a warning ([`OPENSIM_MAX_RESAMPLE_SIZE`]). Without the
+//!    cap, an integrator's output (RRA's and CMC's `Kinematics_q.sto`: report times with the
+//!    steps in between) would ask for 10¹³ samples where a step ends 10⁻¹³ s from a report
+//!    time (subject01's RRA). Such repeats of an instant are dropped first ([`SAME_INSTANT`],
+//!    [`OpenSimIdProcessing::repeated_instants`]), so `lowpassIIR`'s `dtmin < SimTK::Eps`
+//!    branch (log an error, leave the data unfiltered) cannot occur.
 //!    Time printed with 8 decimals (as in `subject01_walk1_ik.mot`: 0.50000000, 0.51666667, …)
 //!    is *not* uniform to 2.2·10⁻¹⁶, so the resampling does happen: dtmin = 0.01666666, and
 //!    OpenSim's ID output times are t_first + k·dtmin (e.g. 0.39999934, 0.41666600, … for the
@@ -36,9 +44,7 @@
 //!    requested start and the last with time ≤ the requested end (`Storage::findIndex`), clipped to
 //!    the storage's (padded) time span: [`OpenSimIdProcessing::report_times`].
 //!
-//! Not reproduced: `Storage::resample` caps the number of samples at `MAX_RESAMPLE_SIZE`
-//! (irrelevant at gait lengths); OpenSim's clamping of a cutoff ≥ Nyquist to 0.49·fs (an error
-//! here).
+//! Not reproduced: OpenSim's clamping of a cutoff ≥ Nyquist to 0.49·fs (an error here).
 
 use super::butterworth::{opensim_lowpass_iir, opensim_pad};
 use super::spline::SmoothingSpline;
@@ -47,12 +53,18 @@ use super::{check_cutoff, check_finite, check_increasing, check_same_len, Filter
 /// OpenSim's spline degree for coordinates in the ID tool (`GCVSplineSet(5, …)`).
 pub const OPENSIM_SPLINE_DEGREE: usize = 5;
 
+/// `Storage::MAX_RESAMPLE_SIZE`: the most intervals `Storage::resample` spans the storage with.
+pub const OPENSIM_MAX_RESAMPLE_SIZE: usize = 100_000;
+
 /// The time grid OpenSim's InverseDynamicsTool processes a coordinate file on, built once from
 /// the time column and the cutoff; [`spline`](Self::spline) then processes each column.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OpenSimIdProcessing {
     /// The input time column (length N).
     input_time: Vec<f64>,
+    /// The input samples processed: all but those less than [`SAME_INSTANT`] after the
+    /// previous one kept.
+    kept: Vec<usize>,
     /// Low-pass cutoff (Hz); `None` = OpenSim's negative cutoff (no padding, no filtering).
     cutoff_hz: Option<f64>,
     /// Samples padded at each end: ⌊N/2⌋, or 0 without filtering.
@@ -72,34 +84,39 @@ impl OpenSimIdProcessing {
     /// Validate `time` (finite, strictly increasing, ≥ 6 samples) and `cutoff_hz` (`None` or in
     /// (0, Nyquist of the minimum step)) and build the grid.
     pub fn new(time: &[f64], cutoff_hz: Option<f64>) -> Result<Self, FilterError> {
-        let n = time.len();
+        check_finite("time", time)?;
+        check_increasing("time", time)?;
+        let kept = distinct_instants(time);
+        let used: Vec<f64> = kept.iter().map(|&i| time[i]).collect();
+        let n = used.len();
         let needed = 2 * OPENSIM_SPLINE_DEGREE.div_ceil(2);
         if n < needed {
             return Err(FilterError::TooFewSamples { what: "OpenSim ID coordinates", needed, got: n });
         }
-        check_finite("time", time)?;
-        check_increasing("time", time)?;
         let Some(fc) = cutoff_hz else {
-            let dt = min_step(time);
+            let dt = min_step(&used);
             return Ok(Self {
                 input_time: time.to_vec(),
+                kept,
                 cutoff_hz,
                 pad: 0,
-                padded_time: time.to_vec(),
+                padded_time: used.clone(),
                 dt,
                 resampled: false,
-                time: time.to_vec(),
+                time: used,
             });
         };
         let pad = n / 2;
-        let padded_time = opensim_pad(time, pad)?;
+        let padded_time = opensim_pad(&used, pad)?;
         check_increasing("padded time", &padded_time)?;
         let np = padded_time.len();
-        let dt = min_step(&padded_time);
-        check_cutoff(fc, dt)?;
+        let dt_min = min_step(&padded_time);
         let (first, last) = (padded_time[0], padded_time[np - 1]);
         let avg = (last - first) / (np - 1) as f64;
-        let resampled = avg - dt > f64::EPSILON;
+        let resampled = avg - dt_min > f64::EPSILON;
+        let cap = OPENSIM_MAX_RESAMPLE_SIZE as f64;
+        let dt = if resampled && (last - first) / dt_min > cap { (last - first) / cap } else { dt_min };
+        check_cutoff(fc, dt)?;
         let grid = if resampled {
             // GCVSplineSet::constructStorage(0, dtmin): x = first; while x ≤ last { push; x += dt }
             let mut g = Vec::with_capacity(np + 1);
@@ -116,12 +133,18 @@ impl OpenSimIdProcessing {
         } else {
             padded_time.clone()
         };
-        Ok(Self { input_time: time.to_vec(), cutoff_hz, pad, padded_time, dt, resampled, time: grid })
+        Ok(Self { input_time: time.to_vec(), kept, cutoff_hz, pad, padded_time, dt, resampled, time: grid })
     }
 
     /// The input time column.
     pub fn input_time(&self) -> &[f64] {
         &self.input_time
+    }
+
+    /// The input samples dropped as repeats of the instant before them (less than
+    /// [`SAME_INSTANT`] later), ascending.
+    pub fn repeated_instants(&self) -> Vec<usize> {
+        (0..self.input_time.len()).filter(|i| self.kept.binary_search(i).is_err()).collect()
     }
 
     /// Samples padded at each end.
@@ -162,10 +185,11 @@ impl OpenSimIdProcessing {
             check_same_len("time and x", &self.input_time, x)?;
             check_finite("x", x)?;
         }
+        let used: Vec<Vec<f64>> = columns.iter().map(|x| self.kept.iter().map(|&i| x[i]).collect()).collect();
         let Some(fc) = self.cutoff_hz else {
-            return Ok(columns.iter().map(|x| x.to_vec()).collect());
+            return Ok(used);
         };
-        let padded: Vec<Vec<f64>> = columns.iter().map(|x| opensim_pad(x, self.pad)).collect::<Result<_, _>>()?;
+        let padded: Vec<Vec<f64>> = used.iter().map(|x| opensim_pad(x, self.pad)).collect::<Result<_, _>>()?;
         let resampled = if self.resampled {
             let refs: Vec<&[f64]> = padded.iter().map(|x| x.as_slice()).collect();
             SmoothingSpline::interpolate_many(&self.padded_time, &refs, OPENSIM_SPLINE_DEGREE)?
@@ -206,6 +230,25 @@ impl OpenSimIdProcessing {
         }
         g[i0..=i1].to_vec()
     }
+}
+
+/// Samples closer than this to the previous one are the same instant \[s\]: an integrator's output
+/// (OpenSim's RRA and CMC `Kinematics_q.sto`) writes its report times and its own steps, and a step
+/// can end 10⁻¹³ s from a report time. OpenSim splines through both (its GCVSPL fit is not
+/// exactly interpolating); an interpolating quintic through knots 10⁻¹³ s apart is singular.
+/// Motion capture and simulations sample at well under 1 GHz.
+pub const SAME_INSTANT: f64 = 1e-9;
+
+/// The indices of `t` (increasing) that start a new instant: the first sample, then each one at
+/// least [`SAME_INSTANT`] after the last index kept.
+fn distinct_instants(t: &[f64]) -> Vec<usize> {
+    let mut kept: Vec<usize> = Vec::with_capacity(t.len());
+    for (i, &ti) in t.iter().enumerate() {
+        if kept.last().is_none_or(|&k| ti - t[k] >= SAME_INSTANT) {
+            kept.push(i);
+        }
+    }
+    kept
 }
 
 fn min_step(t: &[f64]) -> f64 {
