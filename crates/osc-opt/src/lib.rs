@@ -116,7 +116,7 @@ pub mod solver;
 pub use belt::{estimate_belt_velocity, BeltEstimate};
 pub use differentiate::{differentiate, differentiate_weighted, left_jacobian, FootMotion};
 pub use error::{OptError, Result};
-pub use measurement::{measurement_of, opensim_contact, opensim_contact_levelled, opensim_measurement, OpenSimFoot};
+pub use measurement::{measurement_of, opensim_contact, opensim_contact_levelled, opensim_measurement, OpenSimFoot, MAX_SAMPLES};
 pub use refine::{Refinement, RefinementReport};
 pub use settings::{QpSolver, Settings, SettingsBuilder};
 pub use solver::{

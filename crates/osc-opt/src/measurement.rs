@@ -14,6 +14,11 @@ use osc_io::filter::SmoothingSpline;
 use osc_io::osim::OsimModel;
 use osc_io::table::Table;
 
+/// The most samples a measurement may have: every sample holds both feet's poses, wrenches and
+/// contact points through the solver and the tracker (a few kB), so a sample rate given in the
+/// wrong unit would otherwise exhaust the memory (1 GHz over a stride asks for 10 GB at once).
+pub const MAX_SAMPLES: usize = 200_000;
+
 /// One foot's columns in an OpenSim GRF table: `{prefix}ground_force_v{x,y,z}` (N),
 /// `{prefix}ground_force_p{x,y,z}` (COP, m) and `{prefix}ground_torque_{x,y,z}` (N·m about the
 /// COP), all in ground; and the foot frame of the model that carries it.
@@ -152,7 +157,15 @@ pub fn measurement_of(
     if t1 <= t0 || t1.is_nan() || t0.is_nan() {
         return Err(bad(format!("empty time range [{t0}, {t1}]")));
     }
-    let n = ((t1 - t0) * settings.sample_rate).round() as usize + 1;
+    let intervals = ((t1 - t0) * settings.sample_rate).round();
+    if !(intervals < MAX_SAMPLES as f64) {
+        return Err(bad(format!(
+            "{t0}–{t1} s at {} Hz is {intervals:.0} samples; at most {MAX_SAMPLES} (100 s at 2 kHz): lower the \
+             sample rate or shorten the time range",
+            settings.sample_rate
+        )));
+    }
+    let n = intervals as usize + 1;
     let time: Vec<f64> = (0..n).map(|k| t0 + k as f64 / settings.sample_rate).collect();
     let grf = grf.resample_linear(&time).map_err(|e| bad(e.to_string()))?;
     let mut frames = Vec::new();

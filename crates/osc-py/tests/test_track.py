@@ -119,6 +119,7 @@ def test_track_settings_reach_the_controller_and_refuse_bad_values() -> None:
         ({"sole_pairs": [(0.1, 0.1, 0.0)] * 4}, r"settings\['sole_pairs'\]\[0\]: expected \(forward, lateral, half_width, lift, on_toes\)"),
         ({"sole_pairs": [(0.1, 0.0, 0.1, float("inf"), False)] * 4}, "sole_pairs"),
         ({"level_soles": "yes"}, r"settings\['level_soles'\]: expected a bool, got str"),
+        ({"sample_rate": 1e9}, "samples; at most 200000"),
     ]:
         with pytest.raises(osc.InputError, match=message):
             osc.track(*args, settings={**trial.settings, **settings}, time_range=trial.time_range)
