@@ -39,6 +39,9 @@ impl CoordinateSplines {
                 coordinate: name.clone(),
                 model: model.name().to_string(),
             })?;
+            if let Some(k) = col.iter().position(|x| !x.is_finite()) {
+                return Err(IoError::NonFiniteValue { path: origin.clone(), column: name.clone(), value: col[k], time: motion.time()[k] });
+            }
             let scale = if motion.in_degrees() && info.motion == MotionType::Rotational { std::f64::consts::PI / 180.0 } else { 1.0 };
             columns.push(col.iter().map(|x| x * scale).collect::<Vec<f64>>());
             kinds.push(info.motion);

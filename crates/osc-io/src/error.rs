@@ -100,6 +100,8 @@ pub enum IoError {
     UnknownLoadBody { force: String, body: String, model: String },
     #[error("processing {what}: {message}")]
     Processing { what: String, message: String },
+    #[error("{path}: column '{column}' is {value} at t = {time} s")]
+    NonFiniteValue { path: String, column: String, value: f64, time: f64 },
 
     // --- ExternalLoads (.xml) ----------------------------------------------------------------
     #[error("{path}:{line}: {element} has no <{child}>")]

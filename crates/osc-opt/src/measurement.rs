@@ -173,7 +173,11 @@ pub fn measurement_of(
     for f in feet {
         frames.push(model.frame_id(&f.frame).map_err(|e| bad(e.to_string()))?);
         let col = |what: &str, axis: &str| -> Result<Vec<f64>> {
-            Ok(grf.column(&format!("{}{what}{axis}", f.prefix)).map_err(|e| bad(e.to_string()))?.to_vec())
+            let v = grf.column(&format!("{}{what}{axis}", f.prefix)).map_err(|e| bad(e.to_string()))?.to_vec();
+            match v.iter().position(|x| !x.is_finite()) {
+                Some(k) => Err(bad(format!("the ground reaction on {} ({what}{axis}) is {} at t = {} s", f.frame, v[k], time[k]))),
+                None => Ok(v),
+            }
         };
         let v = |what: &str| -> Result<[Vec<f64>; 3]> { Ok([col(what, "x")?, col(what, "y")?, col(what, "z")?]) };
         let (force, point, torque) = (v("ground_force_v")?, v("ground_force_p")?, v("ground_torque_")?);

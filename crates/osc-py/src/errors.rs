@@ -180,6 +180,7 @@ pub fn io_error(py: Python<'_>, e: IoError) -> PyErr {
         | IoError::MissingCoordinate { .. }
         | IoError::UnknownLoadBody { .. }
         | IoError::Processing { .. }
+        | IoError::NonFiniteValue { .. }
         | IoError::Anthropometry { .. } => error(py, Kind::Input, message),
     }
 }

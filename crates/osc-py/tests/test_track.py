@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import osc_gait as osc
-from conftest import require_shared
+from conftest import REPO, require_shared
 
 LUMBAR = {"lumbar_extension": 0.0, "lumbar_bending": 0.0, "lumbar_rotation": 0.0}
 
@@ -68,6 +68,30 @@ def test_track_needs_only_the_files_of_another_trial(subject01: tuple[osc.Model,
         corr = m["torque_correlation_vs_id"]
         coordinates = ["ankle_angle_r", "ankle_angle_l"] + (["knee_angle_r", "knee_angle_l"] if name == "rra" else [])
         assert all(corr[c] >= 0.9 for c in coordinates), (name, {c: corr[c] for c in coordinates})
+
+
+def test_track_names_a_nan_in_the_motion_or_the_ground_reactions(tmp_path: Path) -> None:
+    """A NaN in a measured coordinate or in a force-plate column stops the run with an error that
+    names the column and the time (on the built-in trial: no shared data needed)."""
+    trial = osc.demo_trial()
+    m = trial.motion
+    i = len(m.time) // 2
+    values = m.to_numpy().copy()
+    values[i, m.labels.index("knee_angle_r")] = np.nan
+    motion = osc.io.Table(m.time, m.labels, values, name=m.name, in_degrees=m.in_degrees)
+    with pytest.raises(osc.InputError, match=rf"column 'knee_angle_r' is NaN at t = {m.time[i]} s"):
+        osc.track(trial.model, motion, trial.external_loads, settings=trial.settings, time_range=trial.time_range)
+    loads = trial.external_loads
+    grf = loads.data
+    inside = int(np.searchsorted(grf.time, 0.5 * sum(trial.time_range)))
+    values = grf.to_numpy().copy()
+    values[inside, 1] = np.nan  # the second column: a force component of the first plate
+    folder = tmp_path / "loads"
+    folder.mkdir()
+    osc.io.write_storage(folder / Path(loads.data_path).name, osc.io.Table(grf.time, grf.labels, values, name=grf.name))
+    (folder / Path(loads.path).name).write_text((REPO / loads.path).read_text())  # the embedded trial's paths are the repository's
+    with pytest.raises(osc.InputError, match=r"the ground reaction on calcn_\w \(ground_force_v\w\) is NaN at t = "):
+        osc.track(trial.model, trial.motion, folder / Path(loads.path).name, settings=trial.settings, time_range=trial.time_range)
 
 
 def test_track_reads_the_belt_or_refuses_a_treadmill_trial_without_it(subject01: tuple[osc.Model, Path]) -> None:
