@@ -81,8 +81,9 @@ pub struct OpenSimIdProcessing {
 }
 
 impl OpenSimIdProcessing {
-    /// Validate `time` (finite, strictly increasing, ≥ 6 samples) and `cutoff_hz` (`None` or in
-    /// (0, Nyquist of the minimum step)) and build the grid.
+    /// Validate `time` (finite, strictly increasing, ≥ 6 distinct instants) and `cutoff_hz`
+    /// (`None` or in (0, Nyquist of the grid's step)) and build the grid, on the samples left
+    /// after dropping repeats of an instant ([`OpenSimIdProcessing::repeated_instants`]).
     pub fn new(time: &[f64], cutoff_hz: Option<f64>) -> Result<Self, FilterError> {
         check_finite("time", time)?;
         check_increasing("time", time)?;
