@@ -203,6 +203,12 @@ fn settings_are_validated() {
     pairs[1].half_width = 0.1;
     pairs[0].lift = f64::NAN;
     assert!(matches!(e(Settings::builder().sole_pairs(pairs)), OptError::InvalidSetting { name: "sole_pairs", .. }));
+    for k in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            e(Settings::builder().weak_direction_stiffness(Some(k))),
+            OptError::InvalidSetting { name: "weak_direction_stiffness", .. }
+        ));
+    }
     println!("{}", e(Settings::builder().weights(0.0, 1.0)));
     let s = Settings::default();
     assert_eq!(s.law.name(), ContactLaw::from(AndersonLaw::default()).name());
@@ -293,4 +299,43 @@ fn the_dense_qp_path_and_clarabel_give_the_same_solution() {
         .fold(0.0f64, f64::max);
     println!("dense: {} Clarabel calls, Clarabel path: {}; largest pose difference {worst:.2e}", calls(&dense), calls(&clarabel));
     assert!(worst < 1e-7, "the two QP paths differ by {worst:.2e}");
+}
+
+/// The solver's answer is a fixed point: its own poses, with the wrenches its contact model
+/// gives along them, come back unchanged (the measured pose meets the tolerances, so it is the
+/// nearest pose that does). The Anderson law, whose set points carry the history, on a foot that
+/// comes down from swing, lands (sliding first, at light load) and stays.
+#[test]
+fn fed_its_own_answer_the_solver_returns_it() {
+    let (lift0, rate) = (0.015, 0.3); // 1.5 cm up at t = 0, down at 0.3 m/s
+    let case = known_case(AndersonLaw::default().into(), 240, |t| (lift0 - rate * t).max(0.0), 0.004);
+    let settings = Settings::builder().belt_velocity(Vector3::new(-1.13, 0.0, 0.0)).build().unwrap();
+    let mut solver = FootTrajectorySolver::new(settings, &case.contact, case.feet.clone()).unwrap();
+    let first = solver.solve(&case.measured).unwrap();
+    let stance = first.feet[0].iter().filter(|s| s.stance).count();
+    assert!(stance > 100 && stance < 240, "{stance} stance samples: the foot must land");
+    let wrench_of = |s: &FootSample| {
+        let (mut f, mut m) = (Vector3::zeros(), Vector3::zeros());
+        for p in &s.points {
+            f += p.force_world;
+            m += p.position.cross(&p.force_world);
+        }
+        Force::new(f, m)
+    };
+    let own = Measurement {
+        time: first.time.clone(),
+        feet: vec![MeasuredFoot {
+            poses: first.feet[0].iter().map(|s| s.pose).collect(),
+            wrenches: first.feet[0].iter().map(wrench_of).collect(),
+        }],
+    };
+    let again = solver.solve(&own).unwrap();
+    let worst = first.feet[0]
+        .iter()
+        .zip(&again.feet[0])
+        .map(|(a, b)| pose_difference(&a.pose, &b.pose).norm())
+        .fold(0.0f64, f64::max);
+    println!("{stance} stance samples; largest change of the solver's own answer: {worst:.2e}");
+    assert!(worst < 1e-9, "fed its own answer, the solver moved it by {worst:.2e}");
+    assert!(again.feet[0].iter().all(|s| s.status == SampleStatus::Converged));
 }

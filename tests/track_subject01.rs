@@ -26,6 +26,20 @@ fn grf_settings() -> TrackSettingsBuilder {
         .controller(ControllerSettings { foot_kp: 3e5, foot_kv: 2.0 * 3e5f64.sqrt(), ..c })
 }
 
+/// The accurate configuration (BENCHMARKS.md, "Weak directions"): the optimal feet's weak
+/// directions held at the measured pose (10⁵ N/m), refined with Simbody's set-point rule, the
+/// model's wrench fed forward, stiff feet. Its price: 0.9 s instead of 0.1 s.
+fn accurate_settings() -> TrackSettingsBuilder {
+    let c = TrackSettings::default().controller;
+    let law = osc::contact::AndersonLaw::builder().spring_zero_update(osc::contact::SpringZeroUpdate::Elastic).build().unwrap();
+    defaults()
+        .law(law)
+        .weak_direction_stiffness(Some(1e5))
+        .refinement(Some(osc::opt::Refinement::default()))
+        .expected_wrench(ExpectedWrench::Model)
+        .controller(ControllerSettings { foot_kp: 3e5, foot_kv: 2.0 * 3e5f64.sqrt(), ..c })
+}
+
 /// The defaults, changed by the environment for exploring: OSC_SUBSTEPS=<n>, OSC_KP=<foot Kp,
 /// s⁻²>, OSC_EXPECTED=model, OSC_REF_WEIGHT=<W>, OSC_TRANSITION=<window s>,<weight>,
 /// OSC_DISTAL_KP=<joint-tracking units>, OSC_PELVIS=<translation Kp N/m>,<rotation Kp N·m/rad>,
@@ -35,7 +49,7 @@ fn grf_settings() -> TrackSettingsBuilder {
 /// OSC_SOLE=<16 numbers: (forward, lateral, half width, lift) of the four sole pairs>,
 /// OSC_STANCE=<the stance threshold, N>, OSC_LEVEL=1 (levelled soles), OSC_ZERO=elastic (Simbody's
 /// set-point rule), OSC_REFINE=1|<acceleration scale>,<moment scale>,<deviation scale>,<iterations>
-/// (the optimal feet's refinement).
+/// (the optimal feet's refinement), OSC_WEAK=<the optimal feet's weak-direction stiffness, N/m>.
 fn explored() -> TrackSettingsBuilder {
     let env = |k: &str| std::env::var(k).ok();
     let substeps = env("OSC_SUBSTEPS").and_then(|s| s.parse().ok()).unwrap_or(1);
@@ -85,6 +99,9 @@ fn explored() -> TrackSettingsBuilder {
             .law(law)
             .refinement(refine);
         builder = builder.optimisation(opt);
+    }
+    if let Some(t) = env("OSC_WEAK").and_then(|s| s.parse::<f64>().ok()) {
+        builder = builder.weak_direction_stiffness(Some(t));
     }
     let mut c = TrackSettings::default().controller;
     if let Some(kp) = env("OSC_KP").and_then(|s| s.parse::<f64>().ok()) {
@@ -183,11 +200,8 @@ fn value(m: &serde_json::Value, key: &str, name: &str) -> f64 {
     m[key][name].as_f64().unwrap_or_else(|| panic!("metrics.json lacks {key}.{name}"))
 }
 
-/// The parts of the thresholds the defaults meet.
-#[test]
-fn subject01_defaults_track_the_feet_and_the_knee_and_ankle_torques() {
-    let Some(r) = run(defaults()) else { return };
-    let m = &r.metrics;
+/// Foot tracking RMS ≤ 2 mm and ≤ 1°, knee and ankle torque correlation with ID ≥ 0.9.
+fn assert_feet_tracked_and_knee_and_ankle_torques_correlated(m: &serde_json::Value) {
     for foot in ["calcn_r", "calcn_l"] {
         let (p, o) = (value(m, "foot_position_rms_mm", foot), value(m, "foot_orientation_rms_deg", foot));
         assert!(p <= 2.0 && o <= 1.0, "{foot}: foot tracking {p} mm, {o}°");
@@ -196,6 +210,14 @@ fn subject01_defaults_track_the_feet_and_the_knee_and_ankle_torques() {
         let x = value(m, "torque_correlation_vs_id", c);
         assert!(x >= 0.9, "{c}: torque correlation with ID {x}");
     }
+}
+
+/// The parts of the thresholds the defaults meet.
+#[test]
+fn subject01_defaults_track_the_feet_and_the_knee_and_ankle_torques() {
+    let Some(r) = run(defaults()) else { return };
+    let m = &r.metrics;
+    assert_feet_tracked_and_knee_and_ankle_torques_correlated(m);
 }
 
 /// Levelled soles (`level_soles`): the run records it, and the left foot, whose IK holds the
@@ -254,6 +276,21 @@ fn subject01_reproduces_the_measured_grf_with_the_models_wrench_fed_forward() {
         let (p, o) = (value(m, "foot_position_rms_mm", foot), value(m, "foot_orientation_rms_deg", foot));
         assert!(p <= 2.0 && o <= 1.0, "{foot}: foot tracking {p} mm, {o}°");
     }
+}
+
+/// The accurate configuration ([`accurate_settings`]): the joint-angle thresholds (RMS ≤ 3° for
+/// every coordinate, ≤ 10° in stance), which the defaults miss (subtalar_l 5.8°, 15.5°), with the
+/// feet tracked and the knee and ankle torques correlated as by the defaults.
+#[test]
+fn subject01_accurate_configuration_meets_the_joint_angle_thresholds() {
+    let Some(r) = run(accurate_settings()) else { return };
+    let m = &r.metrics;
+    assert_eq!(m["settings"]["weak_direction_stiffness"], serde_json::json!(1e5));
+    for (name, rms) in m["joint_angle_rms_deg"].as_object().unwrap() {
+        let (rms, max) = (rms.as_f64().unwrap(), value(m, "joint_angle_max_stance_deg", name));
+        assert!(rms <= 3.0 && max <= 10.0, "{name}: joint angle RMS {rms}°, max in stance {max}°");
+    }
+    assert_feet_tracked_and_knee_and_ankle_torques_correlated(m);
 }
 
 #[test]

@@ -213,6 +213,12 @@ impl TrackSettingsBuilder {
         self.opt = self.opt.refinement(refinement);
         self
     }
+    /// The optimal feet's weak directions held at the measured pose
+    /// ([`osc_opt::Settings::weak_direction_stiffness`]).
+    pub fn weak_direction_stiffness(mut self, threshold: Option<f64>) -> Self {
+        self.opt = self.opt.weak_direction_stiffness(threshold);
+        self
+    }
     /// Read the belt velocity from the measured feet ([`TrackSettings::estimate_belt`]).
     pub fn estimate_belt_velocity(mut self, on: bool) -> Self {
         self.s.estimate_belt = on;

@@ -112,6 +112,7 @@ pub mod measurement;
 pub mod refine;
 pub mod settings;
 pub mod solver;
+mod weak_directions;
 
 pub use belt::{estimate_belt_velocity, BeltEstimate};
 pub use differentiate::{differentiate, differentiate_weighted, left_jacobian, FootMotion};

@@ -70,6 +70,15 @@ pub struct Settings {
     /// The stance-wide refinement of the per-sample solution ([`crate::refine`]); `None`: the
     /// per-sample solution as it is. Default `None`.
     pub refinement: Option<Refinement>,
+    /// Stance (experimental): directions of the foot pose along which the linearised wrench
+    /// changes by less than this \[N/m\] (moments counted at 0.1 m, rotations at
+    /// `√(w_r/w_p)` m/rad, 0.1 m/rad at the default weights) are held at the measured pose
+    /// instead of chasing the wrench residual (a truncated-SVD step, [`crate::solver`]; the exact
+    /// equality only, not the penalty form). Two loaded points leave the pitch about their line
+    /// free, and the per-sample solution otherwise drifts along it. Nearer the measured feet,
+    /// further from the measured GRF (the refinement takes most of it back): BENCHMARKS.md,
+    /// "Weak directions". `None` (default): every direction follows the wrench.
+    pub weak_direction_stiffness: Option<f64>,
 }
 
 /// How the solver solves each SQP iteration's QP (the same QP either way).
@@ -162,6 +171,7 @@ impl SettingsBuilder {
                 max_deviation_rate: Some((0.2, 2.0)),
                 qp_solver: QpSolver::Dense,
                 refinement: None,
+                weak_direction_stiffness: None,
             },
             clearance: None,
         }
@@ -241,6 +251,11 @@ impl SettingsBuilder {
         self.s.refinement = refinement;
         self
     }
+    /// [`Settings::weak_direction_stiffness`].
+    pub fn weak_direction_stiffness(mut self, threshold: Option<f64>) -> Self {
+        self.s.weak_direction_stiffness = threshold;
+        self
+    }
 
     pub fn build(self) -> Result<Settings> {
         let mut s = self.s;
@@ -305,6 +320,9 @@ impl SettingsBuilder {
         }
         if let Some((name, value)) = s.refinement.and_then(|r| r.invalid_value()) {
             return bad(name, value, "must be positive and finite");
+        }
+        if let Some(k) = s.weak_direction_stiffness.filter(|k| !pos(*k)) {
+            return bad("weak_direction_stiffness", k, "must be positive and finite");
         }
         s.swing_clearance = match self.clearance {
             Some(c) if c.is_finite() => c,

@@ -2,6 +2,7 @@
 
 use crate::differentiate::left_jacobian;
 use crate::error::{OptError, Result};
+use crate::weak_directions::weak_direction_step;
 use crate::refine::{refine_foot, FootProblem, RefinementReport};
 use crate::settings::{QpSolver, Settings};
 use clarabel::algebra::CscMatrix;
@@ -726,6 +727,19 @@ impl FootTrajectorySolver {
         };
         let mut r = evaluate(&x, eval)?;
         if stance {
+            // The measured pose, where it already meets the tolerances, is the solution (no
+            // deviation at all). Without this check the iteration starts from the guess and, where
+            // the wrench leaves directions free (two points loaded: the foot may pitch about
+            // their line), stops at another pose that meets them: fed its own answer, the solver
+            // would not return it.
+            let rm = evaluate(measured, trial)?;
+            if converged(&rm) {
+                x = *measured;
+                r = rm;
+                std::mem::swap(eval, trial);
+            }
+        }
+        if stance {
             // Far from the measured load (e.g. at heel strike, coming from swing): first move
             // the foot along the normal until the normal force matches (bisection; the normal
             // force decreases with height for every law).
@@ -830,7 +844,13 @@ impl FootTrajectorySolver {
                 // The exact QP (`a δ = b` in the box): where `a` is regular its solution is
                 // `a⁻¹ b` or nothing; Clarabel decides only where `a` is (nearly) singular.
                 let dense = s.qp_solver == QpSolver::Dense;
+                // Where the wrench leaves directions (nearly) free, the measured pose holds them.
+                let weak = match (s.weak_direction_stiffness, penalty) {
+                    (Some(k), None) => weak_direction_step(&j, &r, &e, (wp, wr), k, &lot, &hit),
+                    _ => None,
+                };
                 let exact = match penalty {
+                    _ if weak.is_some() => weak,
                     Some(_) => None,
                     None => match if dense { exact_stance_step(&a, &rhs, &lo, &hi) } else { Exact::Unknown } {
                         Exact::Step(d) => Some(d),

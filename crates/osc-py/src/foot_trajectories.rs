@@ -28,7 +28,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The keys of the `settings` dict.
-const SETTING_KEYS: [&str; 24] = [
+const SETTING_KEYS: [&str; 25] = [
     "position_weight",
     "rotation_weight",
     "force_tolerance",
@@ -51,6 +51,7 @@ const SETTING_KEYS: [&str; 24] = [
     "differentiation_cutoff",
     "qp_solver",
     "refinement",
+    "weak_direction_stiffness",
     "lowpass_hz",
     "ground_height",
 ];
@@ -168,6 +169,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 "sole_pairs" => b = b.sole_pairs(read_sole_pairs(py, &format!("settings['{k}']"), &value)?),
                 "differentiation_cutoff" => b = b.differentiation_cutoff(optional_number(py, k, &value)?),
                 "refinement" => b = b.refinement(read_refinement(py, "settings['refinement']", &value)?),
+                "weak_direction_stiffness" => b = b.weak_direction_stiffness(optional_number(py, k, &value)?),
                 "qp_solver" => {
                     let name: String = value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected \"dense\" or \"clarabel\"")))?;
                     b = b.qp_solver(match name.as_str() {

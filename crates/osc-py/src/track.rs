@@ -34,7 +34,7 @@ pub fn control_error(py: Python<'_>, e: ControlError) -> PyErr {
     }
 }
 
-const SETTING_KEYS: [&str; 24] = [
+const SETTING_KEYS: [&str; 25] = [
     "belt_velocity",
     "ground_height",
     "sample_rate",
@@ -59,6 +59,7 @@ const SETTING_KEYS: [&str; 24] = [
     "reference_transition",
     "distal_joint_kp",
     "refinement",
+    "weak_direction_stiffness",
 ];
 
 /// `TrackSettings` from the `settings` dict (None: the defaults). Unknown keys, wrong types and
@@ -171,6 +172,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             }
             "distal_joint_kp" => b.distal_joint_kp(if value.is_none() { None } else { Some(num(&value)?) }),
             "refinement" => b.refinement(read_refinement(py, "settings['refinement']", &value)?),
+            "weak_direction_stiffness" => b.weak_direction_stiffness(if value.is_none() { None } else { Some(num(&value)?) }),
             other => {
                 return Err(input_error(py, format!("settings: unknown key '{other}' (known: {})", SETTING_KEYS.join(", "))));
             }

@@ -151,6 +151,29 @@ def test_refined_feet_are_smooth_and_keep_the_force(subject01: tuple[osc.Model, 
         assert np.sqrt(np.mean(np.sum(r.force_residual[f][stance] ** 2, axis=1))) <= 0.01 * bw
 
 
+def test_weak_directions_stay_at_the_measured_feet(subject01: tuple[osc.Model, Path]) -> None:
+    """settings['weak_direction_stiffness'] (the tracker's flat soles): the stance directions the
+    wrench hardly determines follow the measured pose, so the optimal feet stay nearer the
+    measured ones, in position and orientation (the price, a force residual that the refinement
+    takes back: BENCHMARKS.md, "Weak directions")."""
+    model, folder = subject01
+    flat = {"belt_velocity": [-1.13, 0.0, 0.0], "ground_height": -0.0075}
+    default, weak = (
+        osc.optimal_foot_trajectories(model, folder / "subject01_walk1_ik.mot", folder / "subject01_walk1_grf.xml", settings, time_range=(0.5, STRIDE[1]))
+        for settings in (flat, {**flat, "weak_direction_stiffness": 1e5})
+    )
+    for f in range(2):
+        stance = default.stance[f] & (default.time >= STRIDE[0] - 1e-9)
+
+        def rms(a: np.ndarray, f: int = f, stance: np.ndarray = stance) -> float:
+            return float(np.sqrt(np.mean(a[f][stance] ** 2)))
+
+        near, far = rms(weak.position_deviation), rms(default.position_deviation)
+        turned, turned_default = rms(weak.rotation_deviation), rms(default.rotation_deviation)
+        print(f"foot {f}: stance deviation RMS {1e3 * near:.1f} mm, {np.degrees(turned):.1f}° (default {1e3 * far:.1f} mm, {np.degrees(turned_default):.1f}°)")
+        assert near < 0.7 * far and turned < 0.7 * turned_default, (f, near, far, turned, turned_default)
+
+
 def test_settings_errors(subject01: tuple[osc.Model, Path]) -> None:
     model, folder = subject01
     ik, grf = folder / "subject01_walk1_ik.mot", folder / "subject01_walk1_grf.xml"
@@ -175,6 +198,7 @@ def test_settings_errors(subject01: tuple[osc.Model, Path]) -> None:
         (osc.InputError, "settings['refinement']: unknown field 'speed'", {"refinement": {"speed": 1.0}}),
         (osc.InputError, "settings['refinement']: expected True, None or a dict", {"refinement": "yes"}),
         (osc.InputError, "setting `refinement.moment_scale` = 0 is invalid", {"refinement": {"moment_scale": 0.0}}),
+        (osc.InputError, "setting `weak_direction_stiffness` = -1 is invalid: must be positive and finite", {"weak_direction_stiffness": -1.0}),
         (osc.InputError, "settings['law_parameters']['spring_zero']: expected 'total' (METHOD §6) or 'elastic'", {"law_parameters": {"spring_zero": "simbody"}}),
     ]
     for kind, message, settings in cases:

@@ -519,6 +519,7 @@ def track(
       contact model's at the current state);
     - reference and step: ``reference_load_weight``, ``reference_transition`` (window s, weight),
       ``substeps``; ``refinement`` (the optimal feet's stance-wide refinement, as
+      ``optimal_foot_trajectories``'), ``weak_direction_stiffness`` (experimental, as
       ``optimal_foot_trajectories``').
 
     Raises ``InputError`` for inputs that do not fit (naming the key), ``NumericalError`` when the
@@ -894,7 +895,11 @@ def optimal_foot_trajectories(
     a dict of ``force_scale`` [1 N], ``moment_scale`` [1 N·m], ``acceleration_scale`` [30 m/s²],
     ``deviation_scale`` [0.05 m], ``margin`` [30 samples], ``max_iterations`` [40]: all samples
     of each foot smoothed at once with the wrench kept; best with the Anderson law's
-    ``spring_zero`` "elastic"],
+    ``spring_zero`` "elastic"], ``weak_direction_stiffness`` [None; experimental, N/m, e.g. 1e5: in stance, the directions
+    of the foot pose along which the wrench changes by less than that per metre (moments at
+    0.1 m, rotations at 0.1 m/rad) stay at the measured pose instead of chasing the GRF residual
+    (two loaded points: the pitch about their line); nearer the measured feet, further from the
+    GRF, best with ``refinement``: BENCHMARKS.md, "Weak directions"],
     ``qp_solver`` ["dense": exact dense steps, Clarabel where they do not settle; "clarabel":
     every QP by Clarabel, the same solution ~20× slower], ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
     ``level_soles_at`` [None, or the times (right, left) of a foot-flat sample at which each
