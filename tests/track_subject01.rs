@@ -7,7 +7,7 @@ mod track_support;
 
 use osc::control::*;
 use osc::core::spatial::Vector3;
-use track_support::{subject01, STRIDE};
+use track_support::{accurate_settings, subject01, STRIDE};
 
 /// The default settings on the treadmill.
 fn defaults() -> TrackSettingsBuilder {
@@ -23,20 +23,6 @@ fn grf_settings() -> TrackSettingsBuilder {
         .expected_wrench(ExpectedWrench::Model)
         .reference_load_weight(1e6)
         .reference_transition(0.0, 1.0)
-        .controller(ControllerSettings { foot_kp: 3e5, foot_kv: 2.0 * 3e5f64.sqrt(), ..c })
-}
-
-/// The accurate configuration (BENCHMARKS.md, "Weak directions"): the optimal feet's weak
-/// directions held at the measured pose (10⁵ N/m), refined with Simbody's set-point rule, the
-/// model's wrench fed forward, stiff feet. Its price: 0.9 s instead of 0.1 s.
-fn accurate_settings() -> TrackSettingsBuilder {
-    let c = TrackSettings::default().controller;
-    let law = osc::contact::AndersonLaw::builder().spring_zero_update(osc::contact::SpringZeroUpdate::Elastic).build().unwrap();
-    defaults()
-        .law(law)
-        .weak_direction_stiffness(Some(1e5))
-        .refinement(Some(osc::opt::Refinement::default()))
-        .expected_wrench(ExpectedWrench::Model)
         .controller(ControllerSettings { foot_kp: 3e5, foot_kv: 2.0 * 3e5f64.sqrt(), ..c })
 }
 
