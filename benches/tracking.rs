@@ -6,7 +6,11 @@
 //!   same step every iteration;
 //! - `track_subject01_right_stride`: the whole `track` of the right stride 0.618–1.852 s (with
 //!   0.1 s settling): filtering, measured feet, optimal foot trajectories, simulation, inverse
-//!   dynamics and metrics.
+//!   dynamics and metrics;
+//! - `track_subject01_right_stride_accurate`: the same with `accurate_settings()` of
+//!   `tests/track_support` (weak directions held at 1e5 N/m, refined optimal feet with Simbody's
+//!   set-point rule, the model's expected wrench, foot Kp 3e5), the configuration that meets the
+//!   joint-angle thresholds.
 //!
 //! Run: `cargo bench --bench tracking` (reads `$OSC_SHARED/data/opensim-gait2392`, default
 //! `../shared`; skips when absent).
@@ -38,6 +42,10 @@ fn tracking(c: &mut Criterion) {
     group.sample_size(10).measurement_time(std::time::Duration::from_secs(10));
     group.bench_function("track_subject01_right_stride", |b| {
         b.iter(|| track(&trial.osim, black_box(&trial.motion), &trial.loads, &settings, Some(STRIDE)).unwrap())
+    });
+    let accurate = accurate_settings().build().unwrap();
+    group.bench_function("track_subject01_right_stride_accurate", |b| {
+        b.iter(|| track(&trial.osim, black_box(&trial.motion), &trial.loads, &accurate, Some(STRIDE)).unwrap())
     });
     group.finish();
 }

@@ -7,7 +7,7 @@
 mod common;
 pub use common::shared_dir;
 
-use osc::control::{ControllerSettings, ExpectedWrench, TrackSettings, TrackSettingsBuilder, TrackingResult};
+use osc::control::{TrackSettings, TrackSettingsBuilder, TrackingResult};
 use osc::core::spatial::Vector3;
 use osc::io::inverse_dynamics::AppliedLoads;
 use osc::io::osim::OsimModel;
@@ -44,19 +44,9 @@ pub fn settings() -> TrackSettingsBuilder {
     TrackSettings::builder().belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
 }
 
-/// The accurate configuration (BENCHMARKS.md, "Weak directions"), on subject01's belt: the
-/// optimal feet's weak directions held at the measured pose (10⁵ N/m), refined with Simbody's
-/// set-point rule, the model's wrench fed forward, stiff feet. Its price: 0.9 s instead of 0.1 s.
+/// The accurate configuration (`TrackSettings::accurate_builder`) on subject01's belt.
 pub fn accurate_settings() -> TrackSettingsBuilder {
-    let c = TrackSettings::default().controller;
-    let law = osc::contact::AndersonLaw::builder().spring_zero_update(osc::contact::SpringZeroUpdate::Elastic).build().unwrap();
-    TrackSettings::builder()
-        .belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
-        .law(law)
-        .weak_direction_stiffness(Some(1e5))
-        .refinement(Some(osc::opt::Refinement::default()))
-        .expected_wrench(ExpectedWrench::Model)
-        .controller(ControllerSettings { foot_kp: 3e5, foot_kv: 2.0 * 3e5f64.sqrt(), ..c })
+    TrackSettings::accurate_builder().belt_velocity(Vector3::new(-1.13, 0.0, 0.0))
 }
 
 pub fn rms(x: impl IntoIterator<Item = f64>) -> f64 {

@@ -515,6 +515,11 @@ impl AndersonLaw {
     pub fn spring_zero_update(&self) -> SpringZeroUpdate {
         self.zero_update
     }
+    /// This law with another set-point rule (every rule is valid with any parameters).
+    pub fn with_spring_zero_update(mut self, u: SpringZeroUpdate) -> Self {
+        self.zero_update = u;
+        self
+    }
 
     /// The normal force of a point at rest at height `h`: `d1 exp(−d2 (h − d0))` (clamped).
     pub fn static_normal_force(&self, h: f64) -> f64 {

@@ -81,6 +81,14 @@ pub struct TrackSettings {
     pub estimate_belt: bool,
 }
 
+/// The accurate configuration's foot `Kp` \[s⁻²\] ([`TrackSettings::accurate_builder`]): stiffer
+/// than the default `3·10⁴`, which with the model's expected wrench lets the stance feet drift
+/// from the refined reference.
+pub const ACCURATE_FOOT_KP: f64 = 3.0e5;
+/// The accurate configuration's weak-direction stiffness \[N/m\]: it works in `3·10⁴–10⁵`; at
+/// `3·10⁵` the refined left reference reaches 122 % BW on subject01.
+pub const ACCURATE_WEAK_DIRECTION_STIFFNESS: f64 = 1.0e5;
+
 /// Speed of the loaded feet \[m/s\] above which a run with no belt velocity is refused.
 pub const BELT_GUARD: f64 = 0.3;
 
@@ -114,6 +122,29 @@ impl Default for TrackSettings {
 impl TrackSettings {
     pub fn builder() -> TrackSettingsBuilder {
         TrackSettingsBuilder { s: TrackSettings::default(), opt: osc_opt::Settings::builder() }
+    }
+
+    /// A builder that starts from the accurate configuration instead of the defaults (the
+    /// belt, rates and everything else stay to be set as usual; a later `law` or `controller`
+    /// replaces the preset's whole). Against the defaults: the optimal feet's weak directions
+    /// held at the measured pose at `10⁵ N/m` ([`osc_opt::Settings::weak_direction_stiffness`]),
+    /// the stance-wide refinement ([`osc_opt::Refinement::default`]) with the Anderson law's
+    /// continuous set-point rule ([`osc_contact::SpringZeroUpdate::Elastic`], which the
+    /// refinement needs), the contact model's expected wrench ([`ExpectedWrench::Model`]) and
+    /// stiffer feet (`Kp = 3·10⁵`, `Kv = 2√Kp`). On subject01's right stride every joint angle
+    /// stays within 1.9° RMS and 3.3° in stance (defaults 5.8°, 15.5°), GRF error 2.9 / 2.7 % BW
+    /// (defaults 3.9 / 5.5), at about six times the defaults' cost (BENCHMARKS.md, "Weak
+    /// directions held at the measured pose").
+    pub fn accurate_builder() -> TrackSettingsBuilder {
+        let law = osc_contact::AndersonLaw::default().with_spring_zero_update(osc_contact::SpringZeroUpdate::Elastic);
+        let c = TrackSettings::default().controller;
+        let kp = ACCURATE_FOOT_KP;
+        TrackSettings::builder()
+            .law(law)
+            .weak_direction_stiffness(Some(ACCURATE_WEAK_DIRECTION_STIFFNESS))
+            .refinement(Some(osc_opt::Refinement::default()))
+            .expected_wrench(ExpectedWrench::Model)
+            .controller(ControllerSettings { foot_kp: kp, foot_kv: 2.0 * kp.sqrt(), ..c })
     }
 
     /// The simulation step \[s\].
@@ -215,8 +246,8 @@ impl TrackSettingsBuilder {
     }
     /// The optimal feet's weak directions held at the measured pose
     /// ([`osc_opt::Settings::weak_direction_stiffness`]).
-    pub fn weak_direction_stiffness(mut self, threshold: Option<f64>) -> Self {
-        self.opt = self.opt.weak_direction_stiffness(threshold);
+    pub fn weak_direction_stiffness(mut self, stiffness: Option<f64>) -> Self {
+        self.opt = self.opt.weak_direction_stiffness(stiffness);
         self
     }
     /// Read the belt velocity from the measured feet ([`TrackSettings::estimate_belt`]).

@@ -16,10 +16,12 @@
 //! in the world-aligned perturbations `δ_k` of the samples it involves (the wrench through the
 //! pose and the backward-difference twist, with the contact state of the last roll held fixed,
 //! as in the per-sample SQP; the smoothness through three samples) and solves the block-banded
-//! normal equations by a band Cholesky ([`crate::banded`]); a step is accepted only if `Φ`,
+//! normal equations by a block Cholesky ([`crate::banded`]); a step is accepted only if `Φ`,
 //! with the contact state rolled forward along the trial exactly as the per-sample solver does
-//! (the same law, reset and advance), decreases. The samples' residuals, GRF and points are
-//! those of the last roll.
+//! (the same law, reset and advance), decreases. It stops when the quadratic model's predicted
+//! decrease, or an accepted step's, falls below 10⁻⁶ `Φ` (larger damping only shrinks the
+//! prediction, so no further try could pass). The samples' residuals, GRF and points are those
+//! of the last roll.
 //!
 //! The contact state must move continuously with the motion for this to converge: with the
 //! Anderson law's default set-point rule ([`osc_contact::SpringZeroUpdate::Total`]) the set
@@ -28,7 +30,7 @@
 //! with Simbody's rule ([`osc_contact::SpringZeroUpdate::Elastic`]) 20 / 17 steps bring it to
 //! 2.3 / 1.6 N RMS (BENCHMARKS.md).
 
-use crate::banded::BandMatrix;
+use crate::banded::BlockBand;
 use crate::differentiate::left_jacobian;
 use crate::error::{OptError, Result};
 use crate::solver::{measured_sample, pose_difference, pose_step, twist_between, FootSample, Measurement};
@@ -38,6 +40,9 @@ use osc_core::spatial::{Motion, Se3, Vector3};
 
 /// Length that makes a rotation comparable to a translation \[m/rad\] (as the SQP's trust box).
 const ROT_LENGTH: f64 = 0.1;
+
+/// A step that lowers `Φ` by less than this fraction ends the refinement.
+const STOP_DECREASE: f64 = 1e-6;
 
 /// Settings of the refinement (all scales positive and finite, checked by the settings' builder).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -220,7 +225,7 @@ impl<'a> FootProblem<'a> {
         let mut phi = 0.0;
         for k in 0..x.len() {
             phi += 0.5 * (evals[k].wrench.to_vector() - self.target[k]).component_mul(&s).norm_squared();
-            if let Some((r, _)) = self.smoothness(x, k, false) {
+            if let Some((r, _)) = self.smoothness(x, k, None) {
                 phi += 0.5 * r.norm_squared();
             }
             phi += 0.5 * self.deviation(x, k).norm_squared();
@@ -228,9 +233,11 @@ impl<'a> FootProblem<'a> {
         phi
     }
 
-    /// The scaled second difference at `k` (and, if asked, its blocks for `k−1, k, k+1`).
+    /// The scaled second difference at `k` and, given every sample's
+    /// [`difference_jacobians`] with its predecessor (`jacs[k]` for `x[k] ⊖ x[k−1]`), its blocks
+    /// for `k−1, k, k+1` (zero without them).
     #[allow(clippy::type_complexity)]
-    fn smoothness(&self, x: &[Se3], k: usize, jac: bool) -> Option<(Vector6<f64>, [Matrix6<f64>; 3])> {
+    fn smoothness(&self, x: &[Se3], k: usize, jacs: Option<&[(Matrix6<f64>, Matrix6<f64>)]>) -> Option<(Vector6<f64>, [Matrix6<f64>; 3])> {
         if k == 0 || k + 1 >= x.len() || !self.smooth[k] {
             return None;
         }
@@ -242,9 +249,8 @@ impl<'a> FootProblem<'a> {
         let d0 = pose_difference(&x[k], &x[k - 1]) / h0;
         let r = (d1 - d0).component_mul(&l);
         let mut blocks = [Matrix6::zeros(); 3];
-        if jac {
-            let (a1, b1) = difference_jacobians(&x[k + 1], &x[k]);
-            let (a0, b0) = difference_jacobians(&x[k], &x[k - 1]);
+        if let Some(jacs) = jacs {
+            let ((a1, b1), (a0, b0)) = (jacs[k + 1], jacs[k]);
             let lm = Matrix6::from_diagonal(&l);
             blocks = [lm * (-b0 / h0), lm * (b1 / h1 - a0 / h0), lm * (a1 / h1)];
         }
@@ -257,12 +263,16 @@ impl<'a> FootProblem<'a> {
 
     /// The normal equations `H`, `g = Jᵀ r` of the residuals at `x` (evaluated with derivatives
     /// in `evals`).
-    fn assemble(&self, x: &[Se3], evals: &[FootEvaluation], h: &mut BandMatrix, g: &mut [f64]) {
+    fn assemble(&self, x: &[Se3], evals: &[FootEvaluation], h: &mut BlockBand, g: &mut [f64]) {
         h.fill_zero();
         g.iter_mut().for_each(|v| *v = 0.0);
         let s = self.scale();
         let sm = Matrix6::from_diagonal(&s);
         let n = x.len();
+        // Each sample's difference with its predecessor enters its wrench row and the
+        // smoothness rows of it and of its predecessor: computed once.
+        let jacs: Vec<(Matrix6<f64>, Matrix6<f64>)> =
+            (0..n).map(|k| if k == 0 { (Matrix6::zeros(), Matrix6::zeros()) } else { difference_jacobians(&x[k], &x[k - 1]) }).collect();
         for k in 0..n {
             let e = &evals[k];
             let r = (e.wrench.to_vector() - self.target[k]).component_mul(&s);
@@ -270,10 +280,10 @@ impl<'a> FootProblem<'a> {
                 add_rows(h, g, &r, &[(0, sm * e.d_pose)]);
             } else {
                 let dt = self.time[k] - self.time[k - 1];
-                let (a, b) = difference_jacobians(&x[k], &x[k - 1]);
+                let (a, b) = jacs[k];
                 add_rows(h, g, &r, &[(k - 1, sm * e.d_twist * b / dt), (k, sm * (e.d_pose + e.d_twist * a / dt))]);
             }
-            if let Some((r, b)) = self.smoothness(x, k, true) {
+            if let Some((r, b)) = self.smoothness(x, k, Some(&jacs)) {
                 add_rows(h, g, &r, &[(k - 1, b[0]), (k, b[1]), (k + 1, b[2])]);
             }
             let (a, _) = difference_jacobians(&x[k], &self.measured[k]);
@@ -283,22 +293,14 @@ impl<'a> FootProblem<'a> {
 }
 
 /// Adds the rows `r + Σ J_b δ_b` to the normal equations (blocks in increasing sample order).
-fn add_rows(h: &mut BandMatrix, g: &mut [f64], r: &Vector6<f64>, blocks: &[(usize, Matrix6<f64>)]) {
+fn add_rows(h: &mut BlockBand, g: &mut [f64], r: &Vector6<f64>, blocks: &[(usize, Matrix6<f64>)]) {
     for (bi, ji) in blocks {
-        let gi = ji.transpose() * r;
+        let gi = ji.tr_mul(r);
         for a in 0..6 {
             g[6 * bi + a] += gi[a];
         }
         for (bj, jj) in blocks.iter().filter(|(bj, _)| bj <= bi) {
-            let hij = ji.transpose() * jj;
-            for a in 0..6 {
-                for b in 0..6 {
-                    let (row, col) = (6 * bi + a, 6 * bj + b);
-                    if col <= row {
-                        h.add(row, col, hij[(a, b)]);
-                    }
-                }
-            }
+            h.add_block(*bi, *bj, &ji.tr_mul(jj));
         }
     }
 }
@@ -312,48 +314,62 @@ pub(crate) fn refine_foot(p: &FootProblem, samples: &mut [FootSample], state: &C
     let mut states = vec![state.clone(); n];
     let mut trial_states = states.clone();
     let mut trial = x.clone();
-    let mut h = BandMatrix::zeros(6 * n, 17);
+    let mut h = BlockBand::zeros(n);
     let mut g = vec![0.0; 6 * n];
     let mut phi = p.roll(&x, &mut evals, &mut states)?;
     let before = phi;
     let mut accepted = 0;
     let mut mu = 1e-6;
-    for _ in 0..p.settings.max_iterations {
+    let mut m = h.clone();
+    let mut d = vec![0.0; 6 * n];
+    let mut scale = vec![0.0; 6 * n];
+    'outer: for _ in 0..p.settings.max_iterations {
         p.derivatives(&x, &mut evals, &states)?;
         p.assemble(&x, &evals, &mut h, &mut g);
-        let diag: Vec<f64> = (0..6 * n).map(|i| h.get(i, i)).collect();
-        let mut improved = false;
-        let mut rel = 0.0;
-        for _ in 0..20 {
-            let mut m = h.clone();
-            for (i, d) in diag.iter().enumerate() {
-                m.add(i, i, mu * d.max(1e-12) + 1e-12);
+        for (i, v) in scale.iter_mut().enumerate() {
+            *v = h.diagonal(i).max(1e-12);
+        }
+        loop {
+            m.copy_from(&h);
+            for (i, v) in scale.iter().enumerate() {
+                m.add_diagonal(i, mu * v + 1e-12);
             }
             if m.factor().is_err() {
+                if mu > 1e12 {
+                    break 'outer;
+                }
                 mu *= 10.0;
                 continue;
             }
-            let mut d: Vec<f64> = g.iter().map(|v| -v).collect();
+            d.iter_mut().zip(&g).for_each(|(di, gi)| *di = -gi);
             m.solve_factored(&mut d);
+            // The decrease the quadratic model predicts, ½ (μ δᵀ D δ − gᵀ δ) since
+            // (H + μ D) δ = −g: it only shrinks as μ grows, so once it is negligible no
+            // step can do better and the refinement has converged.
+            let predicted: f64 = 0.5 * d.iter().zip(&g).zip(&scale).map(|((di, gi), si)| mu * si * di * di - gi * di).sum::<f64>();
+            if !(predicted > STOP_DECREASE * phi) {
+                break 'outer;
+            }
             for k in 0..n {
                 trial[k] = pose_step(&x[k], &Vector6::from_column_slice(&d[6 * k..6 * k + 6]));
             }
             let phi_t = p.roll(&trial, &mut trial_evals, &mut trial_states)?;
             if phi_t.is_finite() && phi_t < phi {
-                rel = (phi - phi_t) / phi.max(1e-300);
+                let rel = (phi - phi_t) / phi.max(1e-300);
                 std::mem::swap(&mut x, &mut trial);
                 std::mem::swap(&mut evals, &mut trial_evals);
                 std::mem::swap(&mut states, &mut trial_states);
                 phi = phi_t;
+                // (A gain-ratio rule for μ, Marquardt's or Nielsen's, ends higher on subject01:
+                // the rolled Φ is not smooth where the contact state changes regime.)
                 mu = (mu / 3.0).max(1e-12);
-                improved = true;
                 accepted += 1;
+                if rel < STOP_DECREASE {
+                    break 'outer;
+                }
                 break;
             }
             mu *= 4.0;
-        }
-        if !improved || rel < 1e-6 {
-            break;
         }
     }
     finish(p, samples, &x, &mut evals, &mut states, before, accepted)

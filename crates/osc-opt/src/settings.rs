@@ -252,8 +252,8 @@ impl SettingsBuilder {
         self
     }
     /// [`Settings::weak_direction_stiffness`].
-    pub fn weak_direction_stiffness(mut self, threshold: Option<f64>) -> Self {
-        self.s.weak_direction_stiffness = threshold;
+    pub fn weak_direction_stiffness(mut self, stiffness: Option<f64>) -> Self {
+        self.s.weak_direction_stiffness = stiffness;
         self
     }
 

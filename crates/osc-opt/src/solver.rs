@@ -169,6 +169,10 @@ fn stance_values(j: &Matrix6<f64>, slack: bool) -> Vec<f64> {
     v
 }
 
+/// How near the guess \[m, rad\] the measured pose must be to be tried as the stance sample's
+/// answer before the iteration (see `solve_sample`).
+const MEASURED_CHECK_RADIUS: (f64, f64) = (0.005, 0.05);
+
 /// Weight of the stance slack (in row-normalised units, metres) against the pose weights.
 const SLACK_WEIGHT: f64 = 1e8;
 
@@ -731,9 +735,14 @@ impl FootTrajectorySolver {
             // deviation at all). Without this check the iteration starts from the guess and, where
             // the wrench leaves directions free (two points loaded: the foot may pitch about
             // their line), stops at another pose that meets them: fed its own answer, the solver
-            // would not return it.
-            let rm = evaluate(measured, trial)?;
-            if converged(&rm) {
+            // would not return it. Tried only near the guess (the previous sample's answer moved as
+            // the measured foot moved), where the solver fed its own answer is; on subject01 the
+            // measured pose never passes (results identical with and without the radius), and
+            // trying it everywhere costs one evaluation per stance sample, 14 % of the solve.
+            let near = pose_difference(measured, &x);
+            let close = near.fixed_rows::<3>(0).norm() <= MEASURED_CHECK_RADIUS.0 && near.fixed_rows::<3>(3).norm() <= MEASURED_CHECK_RADIUS.1;
+            let rm = if close { Some(evaluate(measured, trial)?) } else { None };
+            if let Some(rm) = rm.filter(|rm| converged(rm)) {
                 x = *measured;
                 r = rm;
                 std::mem::swap(eval, trial);

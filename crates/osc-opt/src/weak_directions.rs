@@ -24,7 +24,6 @@ const MOMENT_ARM: f64 = 0.1;
 /// applies). `j δ = r` is the linearised wrench (`[force; moment]` rows, N and N·m), `e = X ⊖
 /// X_exp` the deviation, `(w_p, w_r)` the position and rotation weights (positive), and the
 /// step is scaled, keeping its direction, into the box `lo ≤ δ ≤ hi` (which holds 0).
-#[allow(clippy::too_many_arguments)]
 pub(crate) fn weak_direction_step(
     j: &Matrix6<f64>,
     r: &Vector6<f64>,

@@ -34,7 +34,7 @@ pub fn control_error(py: Python<'_>, e: ControlError) -> PyErr {
     }
 }
 
-const SETTING_KEYS: [&str; 25] = [
+const SETTING_KEYS: [&str; 26] = [
     "belt_velocity",
     "ground_height",
     "sample_rate",
@@ -60,17 +60,27 @@ const SETTING_KEYS: [&str; 25] = [
     "distal_joint_kp",
     "refinement",
     "weak_direction_stiffness",
+    "preset",
 ];
 
 /// `TrackSettings` from the `settings` dict (None: the defaults). Unknown keys, wrong types and
 /// values the Rust builders refuse raise InputError naming the key.
 fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResult<TrackSettings> {
-    let mut b = TrackSettings::builder();
     let Some(obj) = settings.filter(|s| !s.is_none()) else {
-        return b.build().map_err(|e| control_error(py, e));
+        return TrackSettings::builder().build().map_err(|e| control_error(py, e));
     };
     let dict = obj.cast::<PyDict>().map_err(|_| input_error(py, format!("settings: expected a dict, got {}", type_name(obj))))?;
-    let mut controller = TrackSettings::default().controller;
+    // The preset is the starting point whatever its place in the dict; the other keys override it.
+    let preset = || match dict.get_item("preset")? {
+        None => Ok(TrackSettings::builder()),
+        Some(v) => match v.extract::<String>().ok().as_deref() {
+            Some("default") => Ok(TrackSettings::builder()),
+            Some("accurate") => Ok(TrackSettings::accurate_builder()),
+            _ => Err(input_error(py, format!("settings['preset']: expected 'default' or 'accurate', got {}", v.repr().map_or_else(|_| type_name(&v), |r| r.to_string())))),
+        },
+    };
+    let mut b = preset()?;
+    let mut controller = preset()?.build().map_err(|e| control_error(py, e))?.controller;
     let (mut foot_kv, mut joint_kv) = (None, None);
     let mut law_name: Option<String> = None;
     let mut law_parameters: Option<Bound<'_, PyAny>> = None;
@@ -173,6 +183,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             "distal_joint_kp" => b.distal_joint_kp(if value.is_none() { None } else { Some(num(&value)?) }),
             "refinement" => b.refinement(read_refinement(py, "settings['refinement']", &value)?),
             "weak_direction_stiffness" => b.weak_direction_stiffness(if value.is_none() { None } else { Some(num(&value)?) }),
+            "preset" => b,
             other => {
                 return Err(input_error(py, format!("settings: unknown key '{other}' (known: {})", SETTING_KEYS.join(", "))));
             }

@@ -268,6 +268,16 @@ def test_track_settings_file(capsys: pytest.CaptureFixture[str], trial: Path, tm
     assert len(fake_track) == 1
 
 
+def test_track_preset(capsys: pytest.CaptureFixture[str], trial: Path, tmp_path: Path, fake_track: list[dict[str, Any]]) -> None:
+    """--preset names the settings' starting point (track applies it under the other keys); an
+    unknown one is a one-line usage error."""
+    status, _, err = run(capsys, *track_args(trial, tmp_path / "run", "--preset", "accurate", "--belt-speed", "-1.13"))
+    assert status == 0 and err == "", err
+    assert fake_track[0]["settings"] == {"belt_velocity": [-1.13, 0.0, 0.0], "preset": "accurate"}
+    status, _, err = run(capsys, *track_args(trial, tmp_path / "bad", "--preset", "fast"))
+    assert_one_line_error(status, err, "argument --preset", "invalid choice: 'fast'")
+
+
 def test_track_defaults(capsys: pytest.CaptureFixture[str], trial: Path, tmp_path: Path, fake_track: list[dict[str, Any]]) -> None:
     status, _, err = run(capsys, *track_args(trial, tmp_path / "run"))
     assert status == 0, err

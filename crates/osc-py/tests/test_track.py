@@ -158,3 +158,26 @@ def test_track_settings_reach_the_controller_and_refuse_bad_values() -> None:
     root = osc.track(*args, settings={**trial.settings, "joint_tracking": "decoupled_root"}, time_range=trial.time_range)
     pd = osc.track(*args, settings=trial.settings, time_range=trial.time_range)
     assert np.isfinite(root.tau).all() and not np.allclose(root.tau, pd.tau)
+
+
+def test_the_accurate_preset_is_its_documented_settings_and_the_other_keys_override_it() -> None:
+    """settings['preset'] = "accurate" (Rust TrackSettings::accurate_builder) gives the same run
+    as the five settings the README spells out, wherever the key stands in the dict; a key next
+    to it wins; an unknown preset is refused by name (on the built-in trial: no shared data)."""
+    trial = osc.demo_trial()
+    args = (trial.model, trial.motion, trial.external_loads)
+    spelled = {**trial.settings, "weak_direction_stiffness": 1e5, "refinement": True,
+               "law_parameters": {"spring_zero": "elastic"}, "expected_wrench": "model", "foot_kp": 3e5}  # fmt: skip
+    explicit = osc.track(*args, settings=spelled, time_range=trial.time_range)
+    preset = osc.track(*args, settings={**trial.settings, "preset": "accurate"}, time_range=trial.time_range)
+    s = preset.metrics["settings"]
+    assert s == explicit.metrics["settings"]
+    assert (s["weak_direction_stiffness"], s["foot_kp"], s["spring_zero_update"], s["expected_wrench"]) == (1e5, 3e5, "Elastic", "Model")
+    assert s["optimal_feet_refinement"] is not None
+    assert np.array_equal(preset.q, explicit.q) and np.array_equal(preset.tau, explicit.tau)
+    default = osc.track(*args, settings={**trial.settings, "preset": "default"}, time_range=trial.time_range).metrics["settings"]
+    assert default["optimal_feet_refinement"] is None and default["weak_direction_stiffness"] is None and default["foot_kp"] == 3e4
+    overridden = osc.track(*args, settings={"preset": "accurate", **trial.settings, "foot_kp": 1e5}, time_range=trial.time_range).metrics["settings"]
+    assert overridden["foot_kp"] == 1e5 and overridden["weak_direction_stiffness"] == 1e5
+    with pytest.raises(osc.InputError, match=r"settings\['preset'\]: expected 'default' or 'accurate', got 'fast'"):
+        osc.track(*args, settings={**trial.settings, "preset": "fast"}, time_range=trial.time_range)

@@ -241,7 +241,8 @@ def settings_from(args: argparse.Namespace) -> dict[str, Any]:
     elif args.belt_speed is not None:
         settings["belt_velocity"] = [args.belt_speed, 0.0, 0.0]
     for key, value in (("ground_height", args.ground_height), ("sample_rate", args.sample_rate),
-                       ("lowpass_hz", args.lowpass), ("law", args.law)):  # fmt: skip
+                       ("lowpass_hz", args.lowpass), ("law", args.law),
+                       ("preset", getattr(args, "preset", None))):  # fmt: skip
         if value is not None:
             settings[key] = value
     return settings

@@ -500,6 +500,13 @@ def track(
     expressed in ground; ``grf`` replaces the loads' data file. ``settings`` keys (defaults:
     the Rust ``TrackSettings``'):
 
+    - ``preset``: "default", or "accurate" (the Rust ``TrackSettings::accurate_builder``:
+      ``weak_direction_stiffness`` 1e5, ``refinement`` on, the Anderson law's ``spring_zero``
+      "elastic", ``expected_wrench`` "model", ``foot_kp`` 3e5; subject01's right stride: every
+      joint angle within 1.9° RMS, GRF 2.9 / 2.7 % BW, about 6× the cost). The other keys
+      override it; ``law`` or ``law_parameters`` replace its law whole (give ``spring_zero``
+      again to keep it);
+
     - data and contact: ``belt_velocity`` [vx, vy, vz] m/s or ``"estimate"`` (read from the
       measured feet: the velocity of each loaded foot's point under its COP, median; the
       metrics' ``belt_velocity_estimate`` has it for every run; with no belt given, a run whose

@@ -110,6 +110,9 @@ def _build() -> tuple[argparse.ArgumentParser, dict[str, argparse.ArgumentParser
     p.add_argument("--law", choices=("anderson", "gerritsen", "hunt_crossley"), help="contact law (default: the tracker's)")
     p.add_argument("--sole-depth", type=float, metavar="D",
                    help="the soles below the calcn origin (m; default: the built-in model's own, else the tracker's 0.055)")  # fmt: skip
+    p.add_argument("--preset", choices=("default", "accurate"),
+                   help="where the settings start: the defaults, or the accurate configuration (every subject01 "
+                        "joint angle within 1.9 deg RMS, about 6x the cost; README)")  # fmt: skip
     p.add_argument("--settings", metavar="FILE.json",
                    help="more osc_gait.track settings as a JSON object (e.g. {\"joint_tracking\": \"decoupled_root\", "
                         "\"sole_pairs\": [...]}); the options above override its keys")  # fmt: skip
