@@ -405,6 +405,22 @@ fn the_rigid_foot_path_matches_the_model_path() {
             for (a, b) in eval.points.iter().zip(&out.points[foot.points.clone()]) {
                 assert!((a.force_world - b.force_world).norm() < 1e-9 * (1.0 + b.force_world.norm()));
             }
+            // A NaN or an infinity anywhere in the pose or the twist is refused, by name.
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                for k in 0..18 {
+                    let (mut p, mut v) = (pose, twist);
+                    match k {
+                        0..9 => p.rot[k] = bad,
+                        9..12 => p.trans[k - 9] = bad,
+                        12..15 => v.lin[k - 12] = bad,
+                        _ => v.ang[k - 15] = bad,
+                    }
+                    let wrench = rigid.evaluate_wrench(&contact, &p, &v, &state, WrenchPoint::FootOrigin, &mut eval);
+                    assert!(matches!(&wrench, Err(ContactError::NonFinitePose(n)) if *n == foot.name), "{bad} at {k}: {wrench:?}");
+                    let d = rigid.evaluate_derivatives(&contact, &p, &v, &state, WrenchPoint::FootOrigin, &mut eval);
+                    assert!(matches!(d, Err(ContactError::NonFinitePose(_))), "{bad} at {k}");
+                }
+            }
         }
     }
 }

@@ -283,9 +283,11 @@ impl RigidFoot {
     fn check_inputs(&self, contact: &ContactModel, pose: &Se3, twist: &Motion, state: &ContactState, out: &FootEvaluation) -> Result<()> {
         self.check_state(contact, state)?;
         self.check_eval(out)?;
-        let finite =
-            pose.rot.iter().chain(pose.trans.iter()).chain(twist.lin.iter()).chain(twist.ang.iter()).all(|x| x.is_finite());
-        if !finite {
+        // x · 0 is 0 for every finite x and NaN for ±∞ and NaN: one sum, no branch per entry
+        // (the check runs on every evaluation).
+        let zero = |v: &[f64]| v.iter().fold(0.0, |a, x| a + x * 0.0);
+        let probe = zero(pose.rot.as_slice()) + zero(pose.trans.as_slice()) + zero(twist.lin.as_slice()) + zero(twist.ang.as_slice());
+        if probe != 0.0 {
             return Err(ContactError::NonFinitePose(self.name.clone()));
         }
         Ok(())

@@ -37,7 +37,9 @@
 //!   solution; Clarabel solves it where that fails (a singular subproblem, 40 active-set
 //!   iterations). In swing, where the measured foot keeps every point clear it is the solution
 //!   (closed form); otherwise the unconstrained minimiser `−e` is taken when it keeps every
-//!   point clear, and Clarabel is called when not.
+//!   point clear, and when not, the nearest clear step in the weighted norm, a least-distance
+//!   problem solved exactly by Lawson & Hanson's NNLS ([`least_distance`]; a few µs where
+//!   Clarabel took ≈ 60); Clarabel only where that fails.
 //! - Deviation rate ([`Settings::max_deviation_rate`], default 0.2 m/s, 2 rad/s): after the first
 //!   sample, a box around the warm start bounds how fast the solution may move relative to the
 //!   measured foot (not along the normal). **A departure from METHOD §5**, which has no coupling
@@ -108,6 +110,7 @@ pub mod banded;
 pub mod belt;
 pub mod differentiate;
 pub mod error;
+pub mod least_distance;
 pub mod measurement;
 pub mod refine;
 pub mod settings;

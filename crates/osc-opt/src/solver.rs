@@ -1,7 +1,9 @@
-//! The per-sample SQP (METHOD §5): one small QP per foot and iteration, solved by Clarabel.
+//! The per-sample SQP (METHOD §5): one small QP per foot and iteration, solved densely where
+//! that is exact and by Clarabel elsewhere.
 
 use crate::differentiate::left_jacobian;
 use crate::error::{OptError, Result};
+use crate::least_distance::{LdpOutcome, LeastDistance};
 use crate::weak_directions::weak_direction_step;
 use crate::refine::{refine_foot, FootProblem, RefinementReport};
 use crate::settings::{QpSolver, Settings};
@@ -66,7 +68,8 @@ pub struct FootSample {
     pub status: SampleStatus,
     pub iterations: usize,
     /// How many of the iterations called Clarabel (the others took a dense step: `J⁻¹ r`, or the
-    /// box QP's active-set solution verified by its KKT conditions, or swing's closed forms).
+    /// box QP's active-set solution verified by its KKT conditions, or swing's closed forms and
+    /// least-distance step).
     pub qp_solves: usize,
     /// `|p_opt − p_exp|` \[m\].
     pub position_deviation: f64,
@@ -132,6 +135,10 @@ struct FootQp {
     /// Swing: the linearised clearance rows `a_swing δ ≤ b_swing` (column-major, `npts` × 6).
     a_swing: Vec<f64>,
     b_swing: Vec<f64>,
+    /// Swing's dense solver and its right-hand side and multipliers (`npts` each).
+    ldp: LeastDistance,
+    ldp_f: Vec<f64>,
+    ldp_lambda: Vec<f64>,
 }
 
 fn dense_csc(m: usize, n: usize) -> CscMatrix<f64> {
@@ -439,6 +446,20 @@ fn diag_csc(h: &[f64; 6]) -> CscMatrix<f64> {
 }
 
 impl FootQp {
+    /// Swing's QP `min ½ (δ − δ₀)ᵀ H (δ − δ₀)` s.t. `a_swing δ ≤ b_swing` (δ₀ = `free`, the
+    /// unconstrained minimiser) as a least-distance problem in `y = H^½ (δ − δ₀)`:
+    /// `−a_swing H^-½ y ≥ a_swing δ₀ − b_swing`. `None` where the dense solver fails.
+    fn nearest_clear_step(&mut self, h: &Vector6<f64>, free: &Vector6<f64>) -> Option<Vector6<f64>> {
+        let sh = h.map(f64::sqrt);
+        let (a, npts) = (&self.a_swing, self.npts);
+        for i in 0..npts {
+            self.ldp_f[i] = (0..6).map(|j| a[j * npts + i] * free[j]).sum::<f64>() - self.b_swing[i];
+        }
+        let mut y = [0.0; 6];
+        let out = self.ldp.solve(|i, j| -a[j * npts + i] / sh[j], &self.ldp_f, &mut y, &mut self.ldp_lambda);
+        (out == LdpOutcome::Solved).then(|| free + Vector6::from_fn(|j, _| y[j] / sh[j]))
+    }
+
     fn new(foot: usize, npts: usize, h: &[f64; 6], slack_weight: f64) -> Result<Self> {
         let err = |e: &dyn std::fmt::Display| OptError::QpSetup { foot, reason: e.to_string() };
         let settings = || {
@@ -487,6 +508,9 @@ impl FootQp {
             active: [Bound::Free; 6],
             a_swing: vec![0.0; npts * 6],
             b_swing: vec![0.0; npts],
+            ldp: LeastDistance::new(npts, 6),
+            ldp_f: vec![0.0; npts],
+            ldp_lambda: vec![0.0; npts],
         })
     }
 }
@@ -935,8 +959,13 @@ impl FootTrajectorySolver {
                     let ad: f64 = (0..6).map(|j| qp.a_swing[j * qp.npts + i] * free[j]).sum();
                     qp.b_swing[i] - ad >= -1e-12
                 });
+                // Else the nearest clear step in the weighted norm: with y = H^½ (δ + e) a
+                // least-distance problem, `−A H^-½ y ≥ A(−e) − b`; Clarabel where it fails.
+                let nearest = (!clear && s.qp_solver == QpSolver::Dense).then(|| qp.nearest_clear_step(&h, &free));
                 if clear && s.qp_solver == QpSolver::Dense {
                     free
+                } else if let Some(Some(d)) = nearest {
+                    d
                 } else {
                     qp_calls += 1;
                     let solver = &mut qp.swing;
@@ -1060,6 +1089,70 @@ mod tests {
     /// the active set carried from one problem to the next as in the SQP): the dense solution
     /// stays in the box, is near Clarabel's, and its objective is not above that of Clarabel's
     /// answer clamped into the box.
+    /// Swing's least-distance step against the Clarabel problem it stands in for, on clearance
+    /// rows of a foot's shape (8 points of a 0.2 × 0.08 m sole, tilted up to 0.3 rad, the
+    /// points 0–2 cm below clearance): feasible, not worse than Clarabel's and close to it.
+    #[test]
+    fn swing_least_distance_step_matches_clarabel() {
+        let h = [1.0, 1.0, 1.0, 0.01, 0.01, 0.01];
+        let hv = Vector6::from_column_slice(&h);
+        let npts = 8;
+        let mut qp = FootQp::new(0, npts, &h, SLACK_WEIGHT).unwrap();
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        let n = Vector3::new(0.0, 1.0, 0.0);
+        let mut active_rows = 0;
+        for case in 0..300 {
+            let tilt = Vector3::new(0.3 * rng.next(), 0.3 * rng.next(), 0.3 * rng.next());
+            let rot = exp3(&tilt);
+            for i in 0..npts {
+                let b = Vector3::new(0.1 * (i % 4) as f64 / 1.5 - 0.1, -0.05, 0.04 * if i < 4 { 1.0 } else { -1.0 });
+                let sv = rot * b;
+                let dh_ang = -(n.transpose() * skew(&sv));
+                for j in 0..3 {
+                    qp.a_swing[j * npts + i] = -n[j];
+                    qp.a_swing[(j + 3) * npts + i] = -dh_ang[j];
+                }
+                qp.b_swing[i] = 0.01 * (rng.next() - 1.0);
+            }
+            let e = Vector6::from_fn(|i, _| if i < 3 { 0.02 } else { 0.2 } * rng.next());
+            let free = -e;
+            let d = qp.nearest_clear_step(&hv, &free).expect("the least-distance solver solves it");
+            let he = hv.component_mul(&e);
+            let solver = &mut qp.swing;
+            solver.update_q(&he.as_slice().to_vec()).unwrap();
+            solver.update_A(&qp.a_swing).unwrap();
+            solver.update_b(&qp.b_swing).unwrap();
+            solver.solve();
+            assert!(qp_status(solver.solution.status).is_none(), "case {case}: {:?}", solver.solution.status);
+            let dc = Vector6::from_column_slice(&solver.solution.x[..6]);
+            let objective = |d: &Vector6<f64>| 0.5 * (d + e).dot(&hv.component_mul(&(d + e)));
+            let mut tight = 0;
+            for i in 0..npts {
+                let ad: f64 = (0..6).map(|j| qp.a_swing[j * npts + i] * d[j]).sum();
+                assert!(ad <= qp.b_swing[i] + 1e-12, "case {case}: row {i} violated by {}", ad - qp.b_swing[i]);
+                tight += usize::from(ad > qp.b_swing[i] - 1e-9);
+            }
+            // The KKT conditions, which prove it optimal: H (δ − δ₀) + a_swingᵀ λ = 0, λ ≥ 0,
+            // λ_i (b_i − a_i δ) = 0.
+            let lambda = &qp.ldp_lambda;
+            for j in 0..6 {
+                let g = h[j] * (d[j] - free[j]) + (0..npts).map(|i| qp.a_swing[j * npts + i] * lambda[i]).sum::<f64>();
+                assert!(g.abs() < 1e-12, "case {case}: stationarity {g} in {j}");
+            }
+            for i in 0..npts {
+                let ad: f64 = (0..6).map(|j| qp.a_swing[j * npts + i] * d[j]).sum();
+                assert!(lambda[i] >= 0.0 && (lambda[i] * (qp.b_swing[i] - ad)).abs() < 1e-14, "case {case}: λ_{i} = {}", lambda[i]);
+            }
+            assert!(objective(&d) <= objective(&dc) * (1.0 + 1e-8) + 1e-15, "case {case}: dense {}, Clarabel {}", objective(&d), objective(&dc));
+            // Close to Clarabel's in the objective's metric (its accuracy; the rotations weigh
+            // 10⁻² and Clarabel leaves them a few µrad off where the rows nearly tie).
+            let gap = (d - dc).zip_map(&hv, |x, w| (x * w.sqrt()).abs()).max();
+            assert!(gap < 1e-6, "case {case}: dense {d:?}, Clarabel {dc:?}");
+            active_rows += tight;
+        }
+        assert!(active_rows > 300, "{active_rows} tight rows: the cases constrain the step");
+    }
+
     #[test]
     fn dense_box_qp_matches_clarabel() {
         let h = [1.0, 1.0, 1.0, 0.01, 0.01, 0.01];

@@ -118,6 +118,9 @@ impl FitInfo {
     }
 }
 
+/// Knots [`SmoothingSpline`]'s interval search walks from its guess before it searches.
+const INTERVAL_WALK: usize = 4;
+
 /// A natural spline of degree 2m−1 (interpolating or smoothing), ready to evaluate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SmoothingSpline {
@@ -307,6 +310,20 @@ impl SmoothingSpline {
         if !(t >= self.x[0] && t <= self.x[n - 1]) {
             return None;
         }
+        // The last knot ≤ t: guessed from the mean spacing (exact on the uniform grids of
+        // filtered data) and walked a few knots to the answer; a binary search where the knots
+        // are too uneven for that. The same interval either way.
+        let guess = ((t - self.x[0]) / (self.x[n - 1] - self.x[0]) * (n - 1) as f64) as usize;
+        let mut i = guess.min(n - 1);
+        for _ in 0..INTERVAL_WALK {
+            if self.x[i] > t {
+                i -= 1;
+            } else if i + 1 < n && self.x[i + 1] <= t {
+                i += 1;
+            } else {
+                return Some(i.min(n - 2));
+            }
+        }
         Some(self.x.partition_point(|&xi| xi <= t).saturating_sub(1).min(n - 2))
     }
 
@@ -382,21 +399,43 @@ pub fn smoothing_parameter_for_cutoff(dt: f64, cutoff_hz: f64, degree: usize, ga
     Ok((1.0 / gain - 1.0) / (dt * w.powi(2 * m)))
 }
 
-/// k!/(k−d)! (1 when d = 0).
-#[inline]
 /// The `d`-th derivative in t of the piece `q(u) = Σ c_k u^k`, `u = (t − xᵢ) / h`:
 /// `q^(d)(u) / h^d` with `q^(d)(u) = Σ_{k≥d} c_k k!/(k−d)! u^{k−d}`.
+#[inline]
 fn piece_derivative(c: &[f64], h: f64, u: f64, d: usize) -> f64 {
     if d >= c.len() {
         return 0.0;
     }
     let mut v = 0.0;
     for k in (d..c.len()).rev() {
-        v = v * u + c[k] * falling(k, d);
+        v = v * u + c[k] * FALLING[k][d];
     }
     v / h.powi(d as i32)
 }
 
+/// `FALLING[k][d]` = [`falling`]`(k, d)` for the pieces' degrees (< 2 · MAX_HALF_ORDER): the
+/// evaluation's table instead of a product per coefficient (integers, so the same values).
+const FALLING: [[f64; 2 * MAX_HALF_ORDER]; 2 * MAX_HALF_ORDER] = {
+    let mut t = [[0.0; 2 * MAX_HALF_ORDER]; 2 * MAX_HALF_ORDER];
+    let mut k = 0;
+    while k < 2 * MAX_HALF_ORDER {
+        let mut d = 0;
+        while d <= k {
+            let mut p = 1.0;
+            let mut v = k + 1 - d;
+            while v <= k {
+                p *= v as f64;
+                v += 1;
+            }
+            t[k][d] = p;
+            d += 1;
+        }
+        k += 1;
+    }
+    t
+};
+
+/// k!/(k−d)! (1 when d = 0).
 fn falling(k: usize, d: usize) -> f64 {
     ((k - d + 1)..=k).map(|v| v as f64).product()
 }
@@ -810,4 +849,42 @@ fn natural_interpolants(m: usize, x: &[f64], columns: &[&[f64]]) -> Result<Vec<I
         out.push((coef, left, right));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_falling_factorial_table_is_the_product() {
+        for k in 0..2 * MAX_HALF_ORDER {
+            for d in 0..=k {
+                assert_eq!(FALLING[k][d], falling(k, d), "k = {k}, d = {d}");
+            }
+        }
+    }
+
+    /// The guessed-and-walked interval is the binary search's on uniform, uneven and clustered
+    /// knots, at the knots themselves and between them.
+    #[test]
+    fn the_interval_search_is_the_binary_search() {
+        let grids: [Vec<f64>; 3] = [
+            (0..200).map(|k| 0.618 + k as f64 / 600.0).collect(),
+            (0..60).map(|k| (k as f64).powf(1.7) * 0.01).collect(),
+            (0..40).map(|k| if k < 20 { k as f64 * 1e-4 } else { 1.0 + k as f64 }).collect(),
+        ];
+        for x in grids {
+            let y: Vec<f64> = x.iter().map(|v| v.sin()).collect();
+            let s = SmoothingSpline::cubic(&x, &y, Smoothing::Interpolate).unwrap();
+            let n = x.len();
+            let (a, b) = (x[0], x[n - 1]);
+            let ts = x.iter().copied().chain((0..997).map(|k| a + (b - a) * k as f64 / 996.0));
+            for t in ts {
+                let want = x.partition_point(|&xi| xi <= t).saturating_sub(1).min(n - 2);
+                assert_eq!(s.interval(t), Some(want), "t = {t}");
+            }
+            assert_eq!(s.interval(a - 1e-9), None);
+            assert_eq!(s.interval(f64::NAN), None);
+        }
+    }
 }
