@@ -18,6 +18,9 @@ pub enum OptError {
     /// Clarabel refused the problem set-up or a data update.
     #[error("QP solver set-up for foot {foot}: {reason}")]
     QpSetup { foot: usize, reason: String },
+    /// A problem's arrays do not have the sizes its workspace was made for.
+    #[error("{what}: expected length {expected}, got {got}")]
+    WrongLength { what: &'static str, expected: usize, got: usize },
     #[error(transparent)]
     Contact(#[from] osc_contact::ContactError),
     #[error(transparent)]

@@ -10,6 +10,8 @@
 //! active-set answer in a few µs where an interior-point call costs tens. Every buffer is
 //! allocated by [`LeastDistance::new`]; [`LeastDistance::solve`] allocates nothing.
 
+use crate::error::{OptError, Result};
+
 /// How [`LeastDistance::solve`] ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LdpOutcome {
@@ -58,11 +60,21 @@ impl LeastDistance {
         }
     }
 
-    /// Solves `min ½‖y‖²`, `E y ≥ f`, with `e(i, j) = E_ij`; `y` has length n and `lambda`
-    /// (the multipliers, `y = Eᵀλ`) length m.
-    pub fn solve(&mut self, e: impl Fn(usize, usize) -> f64, f: &[f64], y: &mut [f64], lambda: &mut [f64]) -> LdpOutcome {
+    /// Solves `min ½‖y‖²`, `E y ≥ f`, with `e(i, j) = E_ij`; `f` has length m, `y` length n and
+    /// `lambda` (the multipliers, `y = Eᵀλ`) length m, else [`OptError::WrongLength`].
+    pub fn solve(&mut self, e: impl Fn(usize, usize) -> f64, f: &[f64], y: &mut [f64], lambda: &mut [f64]) -> Result<LdpOutcome> {
+        let (m, n) = (self.m, self.n);
+        for (what, expected, got) in [("least-distance f", m, f.len()), ("least-distance y", n, y.len()), ("least-distance λ", m, lambda.len())] {
+            if got != expected {
+                return Err(OptError::WrongLength { what, expected, got });
+            }
+        }
+        Ok(self.solve_checked(e, f, y, lambda))
+    }
+
+    /// [`solve`](Self::solve) with the lengths checked.
+    fn solve_checked(&mut self, e: impl Fn(usize, usize) -> f64, f: &[f64], y: &mut [f64], lambda: &mut [f64]) -> LdpOutcome {
         let (m, n, rows) = (self.m, self.n, self.n + 1);
-        assert!(f.len() == m && y.len() == n && lambda.len() == m, "least-distance problem of the wrong size");
         let mut scale = 0.0f64;
         for i in 0..m {
             for j in 0..n {
@@ -260,7 +272,7 @@ mod tests {
             let f: Vec<f64> = (0..m)
                 .map(|i| (0..n).map(|j| e[i * n + j] * y0[j]).sum::<f64>() - rng.next().max(0.0))
                 .collect();
-            let out = ldp.solve(|i, j| e[i * n + j], &f, &mut y, &mut lambda);
+            let out = ldp.solve(|i, j| e[i * n + j], &f, &mut y, &mut lambda).unwrap();
             assert_eq!(out, LdpOutcome::Solved, "case {case}");
             let mut active = 0;
             for i in 0..m {
@@ -284,7 +296,7 @@ mod tests {
     fn the_origin_is_the_answer_where_it_is_feasible() {
         let mut ldp = LeastDistance::new(2, 2);
         let (mut y, mut lambda) = ([1.0; 2], [1.0; 2]);
-        let out = ldp.solve(|i, j| if i == j { 1.0 } else { 0.0 }, &[-1.0, -2.0], &mut y, &mut lambda);
+        let out = ldp.solve(|i, j| if i == j { 1.0 } else { 0.0 }, &[-1.0, -2.0], &mut y, &mut lambda).unwrap();
         assert_eq!(out, LdpOutcome::Solved);
         assert_eq!((y, lambda), ([0.0; 2], [0.0; 2]));
     }
@@ -294,8 +306,18 @@ mod tests {
     fn inconsistent_rows_are_infeasible() {
         let mut ldp = LeastDistance::new(2, 1);
         let (mut y, mut lambda) = ([0.0], [0.0; 2]);
-        let out = ldp.solve(|i, _| if i == 0 { 1.0 } else { -1.0 }, &[1.0, 0.0], &mut y, &mut lambda);
+        let out = ldp.solve(|i, _| if i == 0 { 1.0 } else { -1.0 }, &[1.0, 0.0], &mut y, &mut lambda).unwrap();
         assert_eq!(out, LdpOutcome::Infeasible);
+    }
+
+    #[test]
+    fn arrays_of_the_wrong_size_are_an_error() {
+        let mut ldp = LeastDistance::new(2, 1);
+        let (mut y, mut lambda) = ([0.0], [0.0; 2]);
+        let out = ldp.solve(|_, _| 1.0, &[1.0], &mut y, &mut lambda);
+        assert!(matches!(out, Err(OptError::WrongLength { expected: 2, got: 1, .. })), "{out:?}");
+        let out = ldp.solve(|_, _| 1.0, &[1.0, 0.0], &mut [0.0; 2], &mut lambda);
+        assert!(matches!(out, Err(OptError::WrongLength { expected: 1, got: 2, .. })), "{out:?}");
     }
 
     /// One row `y₀ + y₁ ≥ 2`: the answer is (1, 1) with λ = 1.
@@ -303,7 +325,7 @@ mod tests {
     fn a_single_half_plane_gives_the_projection() {
         let mut ldp = LeastDistance::new(1, 2);
         let (mut y, mut lambda) = ([0.0; 2], [0.0]);
-        let out = ldp.solve(|_, _| 1.0, &[2.0], &mut y, &mut lambda);
+        let out = ldp.solve(|_, _| 1.0, &[2.0], &mut y, &mut lambda).unwrap();
         assert_eq!(out, LdpOutcome::Solved);
         assert!((y[0] - 1.0).abs() < 1e-14 && (y[1] - 1.0).abs() < 1e-14 && (lambda[0] - 1.0).abs() < 1e-14, "{y:?} {lambda:?}");
     }

@@ -262,8 +262,8 @@ impl<'a> FootProblem<'a> {
     }
 
     /// The normal equations `H`, `g = Jᵀ r` of the residuals at `x` (evaluated with derivatives
-    /// in `evals`).
-    fn assemble(&self, x: &[Se3], evals: &[FootEvaluation], h: &mut BlockBand, g: &mut [f64]) {
+    /// in `evals`); `jacs` (one entry per sample) is the workspace of the difference Jacobians.
+    fn assemble(&self, x: &[Se3], evals: &[FootEvaluation], jacs: &mut [(Matrix6<f64>, Matrix6<f64>)], h: &mut BlockBand, g: &mut [f64]) {
         h.fill_zero();
         g.iter_mut().for_each(|v| *v = 0.0);
         let s = self.scale();
@@ -271,8 +271,10 @@ impl<'a> FootProblem<'a> {
         let n = x.len();
         // Each sample's difference with its predecessor enters its wrench row and the
         // smoothness rows of it and of its predecessor: computed once.
-        let jacs: Vec<(Matrix6<f64>, Matrix6<f64>)> =
-            (0..n).map(|k| if k == 0 { (Matrix6::zeros(), Matrix6::zeros()) } else { difference_jacobians(&x[k], &x[k - 1]) }).collect();
+        for k in 1..n {
+            jacs[k] = difference_jacobians(&x[k], &x[k - 1]);
+        }
+        let jacs = &*jacs;
         for k in 0..n {
             let e = &evals[k];
             let r = (e.wrench.to_vector() - self.target[k]).component_mul(&s);
@@ -283,7 +285,7 @@ impl<'a> FootProblem<'a> {
                 let (a, b) = jacs[k];
                 add_rows(h, g, &r, &[(k - 1, sm * e.d_twist * b / dt), (k, sm * (e.d_pose + e.d_twist * a / dt))]);
             }
-            if let Some((r, b)) = self.smoothness(x, k, Some(&jacs)) {
+            if let Some((r, b)) = self.smoothness(x, k, Some(jacs)) {
                 add_rows(h, g, &r, &[(k - 1, b[0]), (k, b[1]), (k + 1, b[2])]);
             }
             let (a, _) = difference_jacobians(&x[k], &self.measured[k]);
@@ -323,9 +325,10 @@ pub(crate) fn refine_foot(p: &FootProblem, samples: &mut [FootSample], state: &C
     let mut m = h.clone();
     let mut d = vec![0.0; 6 * n];
     let mut scale = vec![0.0; 6 * n];
+    let mut jacs = vec![(Matrix6::zeros(), Matrix6::zeros()); n];
     'outer: for _ in 0..p.settings.max_iterations {
         p.derivatives(&x, &mut evals, &states)?;
-        p.assemble(&x, &evals, &mut h, &mut g);
+        p.assemble(&x, &evals, &mut jacs, &mut h, &mut g);
         for (i, v) in scale.iter_mut().enumerate() {
             *v = h.diagonal(i).max(1e-12);
         }

@@ -446,18 +446,29 @@ fn diag_csc(h: &[f64; 6]) -> CscMatrix<f64> {
 }
 
 impl FootQp {
+    /// Swing row `i`: the point at `sv` from the foot origin (world axes) stays clear,
+    /// `h + [n; s × n]·δ ≥ clearance` linearised as `a_i δ ≤ b_i` with `b_i = h − clearance`.
+    fn set_clearance_row(&mut self, i: usize, n: &Vector3<f64>, sv: &Vector3<f64>, b: f64) {
+        let dh_ang = -(n.transpose() * skew(sv));
+        for j in 0..3 {
+            self.a_swing[j * self.npts + i] = -n[j];
+            self.a_swing[(j + 3) * self.npts + i] = -dh_ang[j];
+        }
+        self.b_swing[i] = b;
+    }
+
     /// Swing's QP `min ½ (δ − δ₀)ᵀ H (δ − δ₀)` s.t. `a_swing δ ≤ b_swing` (δ₀ = `free`, the
     /// unconstrained minimiser) as a least-distance problem in `y = H^½ (δ − δ₀)`:
     /// `−a_swing H^-½ y ≥ a_swing δ₀ − b_swing`. `None` where the dense solver fails.
-    fn nearest_clear_step(&mut self, h: &Vector6<f64>, free: &Vector6<f64>) -> Option<Vector6<f64>> {
+    fn nearest_clear_step(&mut self, h: &Vector6<f64>, free: &Vector6<f64>) -> Result<Option<Vector6<f64>>> {
         let sh = h.map(f64::sqrt);
         let (a, npts) = (&self.a_swing, self.npts);
         for i in 0..npts {
             self.ldp_f[i] = (0..6).map(|j| a[j * npts + i] * free[j]).sum::<f64>() - self.b_swing[i];
         }
         let mut y = [0.0; 6];
-        let out = self.ldp.solve(|i, j| -a[j * npts + i] / sh[j], &self.ldp_f, &mut y, &mut self.ldp_lambda);
-        (out == LdpOutcome::Solved).then(|| free + Vector6::from_fn(|j, _| y[j] / sh[j]))
+        let out = self.ldp.solve(|i, j| -a[j * npts + i] / sh[j], &self.ldp_f, &mut y, &mut self.ldp_lambda)?;
+        Ok((out == LdpOutcome::Solved).then(|| free + Vector6::from_fn(|j, _| y[j] / sh[j])))
     }
 
     fn new(foot: usize, npts: usize, h: &[f64; 6], slack_weight: f64) -> Result<Self> {
@@ -945,13 +956,7 @@ impl FootTrajectorySolver {
                 // Every point at least `swing_clearance` above the plane, heights linearised.
                 for (i, b) in foot.points().iter().enumerate() {
                     let sv = x.rot * b;
-                    let c = x.trans + sv;
-                    let dh_ang = -(n.transpose() * skew(&sv));
-                    for j in 0..3 {
-                        qp.a_swing[j * qp.npts + i] = -n[j];
-                        qp.a_swing[(j + 3) * qp.npts + i] = -dh_ang[j];
-                    }
-                    qp.b_swing[i] = ground.height(&c) - s.swing_clearance;
+                    qp.set_clearance_row(i, &n, &sv, ground.height(&(x.trans + sv)) - s.swing_clearance);
                 }
                 // The unconstrained minimiser −e, if it keeps every point clear.
                 let free = -e;
@@ -961,10 +966,12 @@ impl FootTrajectorySolver {
                 });
                 // Else the nearest clear step in the weighted norm: with y = H^½ (δ + e) a
                 // least-distance problem, `−A H^-½ y ≥ A(−e) − b`; Clarabel where it fails.
-                let nearest = (!clear && s.qp_solver == QpSolver::Dense).then(|| qp.nearest_clear_step(&h, &free));
-                if clear && s.qp_solver == QpSolver::Dense {
-                    free
-                } else if let Some(Some(d)) = nearest {
+                let dense_step = match s.qp_solver {
+                    QpSolver::Dense if clear => Some(free),
+                    QpSolver::Dense => qp.nearest_clear_step(&h, &free)?,
+                    _ => None,
+                };
+                if let Some(d) = dense_step {
                     d
                 } else {
                     qp_calls += 1;
@@ -1106,17 +1113,11 @@ mod tests {
             let rot = exp3(&tilt);
             for i in 0..npts {
                 let b = Vector3::new(0.1 * (i % 4) as f64 / 1.5 - 0.1, -0.05, 0.04 * if i < 4 { 1.0 } else { -1.0 });
-                let sv = rot * b;
-                let dh_ang = -(n.transpose() * skew(&sv));
-                for j in 0..3 {
-                    qp.a_swing[j * npts + i] = -n[j];
-                    qp.a_swing[(j + 3) * npts + i] = -dh_ang[j];
-                }
-                qp.b_swing[i] = 0.01 * (rng.next() - 1.0);
+                qp.set_clearance_row(i, &n, &(rot * b), 0.01 * (rng.next() - 1.0));
             }
             let e = Vector6::from_fn(|i, _| if i < 3 { 0.02 } else { 0.2 } * rng.next());
             let free = -e;
-            let d = qp.nearest_clear_step(&hv, &free).expect("the least-distance solver solves it");
+            let d = qp.nearest_clear_step(&hv, &free).unwrap().expect("the least-distance solver solves it");
             let he = hv.component_mul(&e);
             let solver = &mut qp.swing;
             solver.update_q(&he.as_slice().to_vec()).unwrap();

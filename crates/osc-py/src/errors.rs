@@ -249,6 +249,7 @@ pub fn opt_error(py: Python<'_>, e: OptError) -> PyErr {
         OptError::InvalidSetting { .. }
         | OptError::BadMeasurement(_)
         | OptError::BadFoot { .. }
+        | OptError::WrongLength { .. }
         | OptError::Filter(_) => input_error(py, e.to_string()),
     }
 }
