@@ -24,11 +24,6 @@ impl BlockBand {
         BlockBand { blocks: vec![[Matrix6::zeros(); BLOCK_BANDWIDTH + 1]; n] }
     }
 
-    /// The number of block rows.
-    pub fn blocks(&self) -> usize {
-        self.blocks.len()
-    }
-
     pub fn fill_zero(&mut self) {
         self.blocks.iter_mut().flatten().for_each(|b| b.fill(0.0));
     }
@@ -56,7 +51,8 @@ impl BlockBand {
         self.blocks[i / 6][0][(i % 6, i % 6)] += v;
     }
 
-    /// Scalar entry `(i, j)` (either triangle); 0 outside the band.
+    /// Scalar entry `(i, j)` (either triangle); 0 outside the band (for the tests).
+    #[cfg(test)]
     pub fn get(&self, i: usize, j: usize) -> f64 {
         let (i, j) = if j > i { (j, i) } else { (i, j) };
         let (bi, bj) = (i / 6, j / 6);

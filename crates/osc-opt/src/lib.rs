@@ -106,7 +106,7 @@
 //! marker-outlined foot with a rounded heel brings the right foot's COP error to 12.5 mm RMS but
 //! the left's up to 21.6 mm (BENCHMARKS.md), so the default stays the flat 206 mm sole.
 
-pub mod banded;
+pub(crate) mod banded;
 pub mod belt;
 pub mod differentiate;
 pub mod error;

@@ -16,7 +16,7 @@
 //! in the world-aligned perturbations `δ_k` of the samples it involves (the wrench through the
 //! pose and the backward-difference twist, with the contact state of the last roll held fixed,
 //! as in the per-sample SQP; the smoothness through three samples) and solves the block-banded
-//! normal equations by a block Cholesky ([`crate::banded`]); a step is accepted only if `Φ`,
+//! normal equations by a block Cholesky (`banded.rs`, 6 × 6 blocks); a step is accepted only if `Φ`,
 //! with the contact state rolled forward along the trial exactly as the per-sample solver does
 //! (the same law, reset and advance), decreases. It stops when the quadratic model's predicted
 //! decrease, or an accepted step's, falls below 10⁻⁶ `Φ` (larger damping only shrinks the
