@@ -690,3 +690,36 @@ fn error_missing_datafile() {
     assert!(matches!(read_external_loads(dir.join("none.xml")), Err(IoError::Read { .. })));
     assert!(matches!(read_storage(dir.join("none.sto")), Err(IoError::Read { .. })));
 }
+
+/// A table read from a file knows the file (derived tables keep it, equality ignores it), and
+/// a NaN among its values is reported under the file's path, not the header's name.
+#[test]
+fn a_nan_in_a_motion_file_is_named_by_the_file() {
+    let osim = osc::io::human_lower_body(1.75, 75.0).unwrap();
+    let names = osim.model.dof_names().to_vec();
+    let n = 50;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+    let mut columns = vec![vec![0.0; n]; names.len()];
+    let knee = names.iter().position(|c| c == "knee_angle_r").unwrap();
+    columns[knee][20] = f64::NAN;
+    let made = Table::new("walk", time, names, columns).unwrap();
+    assert_eq!(made.source(), None);
+    let p = temp_path("nan.mot");
+    write_storage(&p, &made).unwrap();
+    let read = read_storage(&p).unwrap();
+    std::fs::remove_file(&p).unwrap();
+    let shown = p.display().to_string();
+    assert_eq!(read.source(), Some(shown.as_str()));
+    assert_eq!(read.slice_time(0.1, 0.3).unwrap().source(), Some(shown.as_str()));
+    assert_eq!(read.shown_as("<motion>"), shown);
+    assert_eq!(made.shown_as("<motion>"), "walk");
+    // Bit-identical contents, different sources: equal (NaN != NaN, so compare without it).
+    let mut a = read.clone();
+    let mut b = made.clone();
+    a.column_mut("knee_angle_r").unwrap()[20] = 0.0;
+    b.column_mut("knee_angle_r").unwrap()[20] = 0.0;
+    assert_eq!(a, b);
+    let err = |t: &Table| osc::io::coordinate_splines::CoordinateSplines::new(&osim, t, Some(6.0)).err().unwrap().to_string();
+    assert_eq!(err(&read), format!("{shown}: column 'knee_angle_r' is NaN at t = 0.2 s"));
+    assert_eq!(err(&made), "walk: column 'knee_angle_r' is NaN at t = 0.2 s");
+}

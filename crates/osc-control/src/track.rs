@@ -342,7 +342,11 @@ pub fn foot_columns(loads: &AppliedLoads, contact: &osc_contact::ContactModel) -
         }
         specs.push(OpenSimFoot::new(&foot.frame_name, &prefix));
     }
-    Ok((Table::new("grf by foot", data.time().to_vec(), labels, cols)?, specs))
+    // Named and sourced as the loads' table, so that errors about its values name that file.
+    let name = if data.name().is_empty() { "grf by foot" } else { data.name() };
+    let mut by_foot = Table::new(name, data.time().to_vec(), labels, cols)?;
+    by_foot.set_source(data.source().map(str::to_string));
+    Ok((by_foot, specs))
 }
 
 /// The median height (along `up`) of the measured COPs while their force exceeds `threshold`.

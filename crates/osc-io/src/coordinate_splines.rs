@@ -28,7 +28,7 @@ impl CoordinateSplines {
     /// (`None`: OpenSim's −1, no padding and no filtering).
     pub fn new(osim: &OsimModel, motion: &Table, lowpass_hz: Option<f64>) -> Result<Self, IoError> {
         let model = &osim.model;
-        let origin = if motion.name().is_empty() { "<motion>".to_string() } else { motion.name().to_string() };
+        let origin = motion.shown_as("<motion>");
         let filter_err = |e: crate::filter::FilterError| IoError::Processing { what: "coordinates".into(), message: e.to_string() };
         let mut columns = Vec::with_capacity(model.nv());
         let mut kinds = Vec::with_capacity(model.nv());

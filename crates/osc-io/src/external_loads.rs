@@ -126,10 +126,9 @@ impl ExternalForce {
     }
 
     /// The columns of this force's force, point and torque in `table`; an error names the
-    /// missing labels (with the table's name as the origin).
+    /// missing labels (with the table's file, else its name, as the origin).
     pub fn columns(&self, table: &Table) -> Result<ForceColumns, IoError> {
-        let origin = if table.name().is_empty() { "<table>" } else { table.name() };
-        self.columns_in(table, origin)
+        self.columns_in(table, &table.shown_as("<table>"))
     }
 
     fn columns_in(&self, table: &Table, origin: &str) -> Result<ForceColumns, IoError> {

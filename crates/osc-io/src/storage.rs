@@ -45,7 +45,9 @@ pub fn read_storage(path: impl AsRef<Path>) -> Result<Table, IoError> {
     let path = path.as_ref();
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|source| IoError::Read { path: shown.clone(), source })?;
-    parse_storage(&text, &shown)
+    let mut table = parse_storage(&text, &shown)?;
+    table.set_source(Some(shown));
+    Ok(table)
 }
 
 /// Writes `table` as a storage file (see [`format_storage`]).

@@ -13,7 +13,9 @@
 pub use crate::error::TableError;
 
 /// A time series: `nrows` times, `ncols` named data columns (the time column is not one of them).
-#[derive(Clone, Debug, PartialEq)]
+/// Two tables are equal when their contents and metadata are; where they were read from
+/// ([`source`](Self::source)) does not count.
+#[derive(Clone, Debug)]
 pub struct Table {
     name: String,
     time: Vec<f64>,
@@ -23,6 +25,20 @@ pub struct Table {
     in_degrees: bool,
     header: Vec<(String, String)>,
     description: Vec<String>,
+    /// The file the table was read from, for error messages.
+    source: Option<String>,
+}
+
+impl PartialEq for Table {
+    fn eq(&self, other: &Table) -> bool {
+        self.name == other.name
+            && self.time == other.time
+            && self.labels == other.labels
+            && self.data == other.data
+            && self.in_degrees == other.in_degrees
+            && self.header == other.header
+            && self.description == other.description
+    }
 }
 
 /// End conditions of an interpolating cubic spline.
@@ -83,7 +99,7 @@ impl Table {
                 found: data.len(),
             });
         }
-        Ok(Table { name, time, labels, data, in_degrees: false, header: Vec::new(), description: Vec::new() })
+        Ok(Table { name, time, labels, data, in_degrees: false, header: Vec::new(), description: Vec::new(), source: None })
     }
 
     // --- shape and access --------------------------------------------------------------------
@@ -216,6 +232,26 @@ impl Table {
         Ok(())
     }
 
+    /// The file the table was read from ([`read_storage`](crate::storage::read_storage)), if it
+    /// was; errors about its values name it.
+    pub fn source(&self) -> Option<&str> {
+        self.source.as_deref()
+    }
+
+    /// Sets (or, with `None`, forgets) the file the table counts as read from.
+    pub fn set_source(&mut self, source: Option<String>) {
+        self.source = source;
+    }
+
+    /// What errors about the table's values call it: its file, else its name, else `what`.
+    pub fn shown_as(&self, what: &str) -> String {
+        match (&self.source, self.name.is_empty()) {
+            (Some(path), _) => path.clone(),
+            (None, false) => self.name.clone(),
+            (None, true) => what.to_string(),
+        }
+    }
+
     /// Whether the rotational columns are in degrees (the `inDegrees` header).
     pub fn in_degrees(&self) -> bool {
         self.in_degrees
@@ -291,6 +327,7 @@ impl Table {
         t.in_degrees = self.in_degrees;
         t.header = self.header.clone();
         t.description = self.description.clone();
+        t.source = self.source.clone();
         Ok(t)
     }
 

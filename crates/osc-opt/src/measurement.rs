@@ -175,7 +175,13 @@ pub fn measurement_of(
         let col = |what: &str, axis: &str| -> Result<Vec<f64>> {
             let v = grf.column(&format!("{}{what}{axis}", f.prefix)).map_err(|e| bad(e.to_string()))?.to_vec();
             match v.iter().position(|x| !x.is_finite()) {
-                Some(k) => Err(bad(format!("the ground reaction on {} ({what}{axis}) is {} at t = {} s", f.frame, v[k], time[k]))),
+                Some(k) => Err(bad(format!(
+                    "{}: the ground reaction on {} ({what}{axis}) is {} at t = {} s",
+                    grf.shown_as("<ground reactions>"),
+                    f.frame,
+                    v[k],
+                    time[k]
+                ))),
                 None => Ok(v),
             }
         };

@@ -128,6 +128,13 @@ impl PyTable {
         self.inner.name()
     }
 
+    /// The file the table was read from (None for a table made in Python); errors about its
+    /// values name it.
+    #[getter]
+    fn source(&self) -> Option<&str> {
+        self.inner.source()
+    }
+
     /// Whether the rotational columns are in degrees (the `inDegrees` header).
     #[getter]
     fn in_degrees(&self) -> bool {

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -79,8 +80,15 @@ def test_track_names_a_nan_in_the_motion_or_the_ground_reactions(tmp_path: Path)
     values = m.to_numpy().copy()
     values[i, m.labels.index("knee_angle_r")] = np.nan
     motion = osc.io.Table(m.time, m.labels, values, name=m.name, in_degrees=m.in_degrees)
-    with pytest.raises(osc.InputError, match=rf"column 'knee_angle_r' is NaN at t = {m.time[i]} s"):
+    with pytest.raises(osc.InputError, match=rf"^{m.name}: column 'knee_angle_r' is NaN at t = {m.time[i]} s"):
         osc.track(trial.model, motion, trial.external_loads, settings=trial.settings, time_range=trial.time_range)
+    # Read from a file, the table names the file.
+    path = tmp_path / "walk_ik_nan.mot"
+    osc.io.write_storage(path, motion)
+    assert motion.source is None and osc.io.read_storage(path).source == str(path)
+    with pytest.raises(osc.InputError) as info:
+        osc.track(trial.model, path, trial.external_loads, settings=trial.settings, time_range=trial.time_range)
+    assert str(info.value) == f"{path}: column 'knee_angle_r' is NaN at t = {m.time[i]} s", str(info.value)
     loads = trial.external_loads
     grf = loads.data
     inside = int(np.searchsorted(grf.time, 0.5 * sum(trial.time_range)))
@@ -90,7 +98,8 @@ def test_track_names_a_nan_in_the_motion_or_the_ground_reactions(tmp_path: Path)
     folder.mkdir()
     osc.io.write_storage(folder / Path(loads.data_path).name, osc.io.Table(grf.time, grf.labels, values, name=grf.name))
     (folder / Path(loads.path).name).write_text((REPO / loads.path).read_text())  # the embedded trial's paths are the repository's
-    with pytest.raises(osc.InputError, match=r"the ground reaction on calcn_\w \(ground_force_v\w\) is NaN at t = "):
+    data_file = re.escape(str(folder / Path(loads.data_path).name))
+    with pytest.raises(osc.InputError, match=rf"^measured data: {data_file}: the ground reaction on calcn_\w \(ground_force_v\w\) is NaN at t = "):
         osc.track(trial.model, trial.motion, folder / Path(loads.path).name, settings=trial.settings, time_range=trial.time_range)
 
 

@@ -265,13 +265,19 @@ impl WalkingTrial {
         };
         let model = osc_io::human_lower_body(settings.height, settings.mass)?;
         let track_settings = trial_track_settings(&settings)?;
+        // Each table counts as read from its file, so that errors about its values name it.
+        let table = |k: usize| -> Result<Table, ControlError> {
+            let mut t = parse_storage(texts[k], &at(TRIAL_FILES[k]))?;
+            t.set_source(Some(at(TRIAL_FILES[k])));
+            Ok(t)
+        };
         Ok(WalkingTrial {
             model,
-            motion: parse_storage(texts[0], &at(TRIAL_FILES[0]))?,
-            loads: AppliedLoads { loads: parse_external_loads(texts[2], &at(TRIAL_FILES[2]))?, data: parse_storage(texts[1], &at(TRIAL_FILES[1]))? },
-            truth: parse_storage(texts[3], &at(TRIAL_FILES[3]))?,
-            truth_grf: parse_storage(texts[4], &at(TRIAL_FILES[4]))?,
-            truth_forces: parse_storage(texts[5], &at(TRIAL_FILES[5]))?,
+            motion: table(0)?,
+            loads: AppliedLoads { loads: parse_external_loads(texts[2], &at(TRIAL_FILES[2]))?, data: table(1)? },
+            truth: table(3)?,
+            truth_grf: table(4)?,
+            truth_forces: table(5)?,
             settings,
             track_settings,
             time_range: (a, b),

@@ -269,6 +269,11 @@ class Table:
         """The table's name (a storage file's first header line; "" if none)."""
 
     @property
+    def source(self) -> str | None:
+        """The file the table was read from (None for a table made in Python); errors about
+        its values name it."""
+
+    @property
     def in_degrees(self) -> bool:
         """Whether the rotational columns are in degrees (the ``inDegrees`` header)."""
 
