@@ -723,3 +723,32 @@ fn a_nan_in_a_motion_file_is_named_by_the_file() {
     assert_eq!(err(&read), format!("{shown}: column 'knee_angle_r' is NaN at t = 0.2 s"));
     assert_eq!(err(&made), "walk: column 'knee_angle_r' is NaN at t = 0.2 s");
 }
+
+/// A corrupt sample far beyond any motion (10³⁰⁰ m, 10⁶ degrees) is refused by name, value and
+/// time before it reaches the dynamics (where 10³⁰⁰ m overflowed into a NaN mass matrix); the
+/// limits themselves pass.
+#[test]
+fn an_implausible_coordinate_value_is_refused_by_name() {
+    use osc::io::coordinate_splines::{CoordinateSplines, MAX_ROTATION, MAX_TRANSLATION};
+    let osim = osc::io::human_lower_body(1.75, 75.0).unwrap();
+    let names = osim.model.dof_names().to_vec();
+    let n = 50;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+    let with = |column: &str, value: f64, in_degrees: bool| {
+        let mut columns = vec![vec![0.0; n]; names.len()];
+        columns[names.iter().position(|c| c == column).unwrap()][30] = value;
+        let mut t = Table::new("walk", time.clone(), names.clone(), columns).unwrap();
+        t.set_in_degrees(in_degrees);
+        CoordinateSplines::new(&osim, &t, Some(6.0)).err().map(|e| e.to_string())
+    };
+    assert_eq!(
+        with("pelvis_tx", 1e300, false).as_deref(),
+        Some("walk: column 'pelvis_tx' is 1e300 m at t = 0.3 s, beyond the ±1e4 m a coordinate may take")
+    );
+    assert_eq!(
+        with("knee_angle_r", -1e6, true).unwrap(),
+        "walk: column 'knee_angle_r' is -1e6 deg at t = 0.3 s, beyond the ±1e4 rad a coordinate may take"
+    );
+    assert_eq!(with("pelvis_tx", MAX_TRANSLATION, false), None);
+    assert_eq!(with("knee_angle_r", MAX_ROTATION, false), None);
+}

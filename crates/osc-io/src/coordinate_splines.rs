@@ -9,6 +9,16 @@ use crate::filter::{opensim::OpenSimIdProcessing, SmoothingSpline};
 use crate::osim::{MotionType, OsimModel};
 use crate::table::Table;
 
+/// The largest rotation a coordinate may take \[rad\]: 10⁴ rad, some 1600 turns, is far beyond any
+/// joint and any unwrapped pelvis heading; a larger value is a corrupt sample.
+pub const MAX_ROTATION: f64 = 1e4;
+
+/// The largest translation a coordinate may take \[m\]: 10 km. Placements and inertias are
+/// held in world coordinates, where a body of mass `m` and inertia `I` at `d` metres from the
+/// origin loses about `log₁₀(m d²/I)` of its 16 digits (a thigh: 4 at 10 m, 10 at 10 km), and
+/// beyond about 10¹⁵⁰ m its inertia overflows.
+pub const MAX_TRANSLATION: f64 = 1e4;
+
 /// The filtered coordinates of one motion.
 #[derive(Clone, Debug)]
 pub struct CoordinateSplines {
@@ -43,6 +53,23 @@ impl CoordinateSplines {
                 return Err(IoError::NonFiniteValue { path: origin.clone(), column: name.clone(), value: col[k], time: motion.time()[k] });
             }
             let scale = if motion.in_degrees() && info.motion == MotionType::Rotational { std::f64::consts::PI / 180.0 } else { 1.0 };
+            let (limit, limit_unit) = match info.motion {
+                MotionType::Rotational => (MAX_ROTATION, " rad"),
+                MotionType::Translational => (MAX_TRANSLATION, " m"),
+                MotionType::Coupled => (MAX_ROTATION.min(MAX_TRANSLATION), ""),
+            };
+            if let Some(k) = col.iter().position(|x| !((x * scale).abs() <= limit)) {
+                let unit = if scale != 1.0 { " deg" } else { limit_unit };
+                return Err(IoError::ImplausibleValue {
+                    path: origin.clone(),
+                    column: name.clone(),
+                    value: col[k],
+                    unit,
+                    limit,
+                    limit_unit,
+                    time: motion.time()[k],
+                });
+            }
             columns.push(col.iter().map(|x| x * scale).collect::<Vec<f64>>());
             kinds.push(info.motion);
         }

@@ -102,6 +102,19 @@ pub enum IoError {
     Processing { what: String, message: String },
     #[error("{path}: column '{column}' is {value} at t = {time} s")]
     NonFiniteValue { path: String, column: String, value: f64, time: f64 },
+    /// A coordinate value no motion has (a corrupt sample): beyond it the world-frame dynamics
+    /// would overflow or lose their precision. `value` and `unit` as in the table (`" deg"`,
+    /// `" rad"`, `" m"`, or `""` for a coupled coordinate); `limit` in SI units.
+    #[error("{path}: column '{column}' is {value:e}{unit} at t = {time} s, beyond the ±{limit:e}{limit_unit} a coordinate may take")]
+    ImplausibleValue {
+        path: String,
+        column: String,
+        value: f64,
+        unit: &'static str,
+        limit: f64,
+        limit_unit: &'static str,
+        time: f64,
+    },
 
     // --- ExternalLoads (.xml) ----------------------------------------------------------------
     #[error("{path}:{line}: {element} has no <{child}>")]

@@ -181,6 +181,7 @@ pub fn io_error(py: Python<'_>, e: IoError) -> PyErr {
         | IoError::UnknownLoadBody { .. }
         | IoError::Processing { .. }
         | IoError::NonFiniteValue { .. }
+        | IoError::ImplausibleValue { .. }
         | IoError::Anthropometry { .. } => error(py, Kind::Input, message),
     }
 }

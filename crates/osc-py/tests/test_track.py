@@ -103,6 +103,22 @@ def test_track_names_a_nan_in_the_motion_or_the_ground_reactions(tmp_path: Path)
         osc.track(trial.model, trial.motion, folder / Path(loads.path).name, settings=trial.settings, time_range=trial.time_range)
 
 
+def test_track_refuses_an_implausible_coordinate_value() -> None:
+    """A corrupt sample (10³⁰⁰ m of pelvis translation) is an InputError that names the column,
+    the value and the time, not a NaN mass matrix further down."""
+    trial = osc.demo_trial()
+    m = trial.motion
+    i = len(m.time) // 2
+    values = m.to_numpy().copy()
+    values[i, m.labels.index("pelvis_tx")] = 1e300
+    motion = osc.io.Table(m.time, m.labels, values, name=m.name, in_degrees=m.in_degrees)
+    with pytest.raises(osc.InputError) as info:
+        osc.track(trial.model, motion, trial.external_loads, settings=trial.settings, time_range=trial.time_range)
+    assert str(info.value) == (
+        f"{m.name}: column 'pelvis_tx' is 1e300 m at t = {m.time[i]} s, beyond the ±1e4 m a coordinate may take"
+    ), str(info.value)
+
+
 def test_track_reads_the_belt_or_refuses_a_treadmill_trial_without_it(subject01: tuple[osc.Model, Path]) -> None:
     """belt_velocity 'estimate' reads subject01's belt from the loaded feet (about −1.15 m/s;
     its README says about −1.13); with no belt at all the treadmill trial is refused."""
