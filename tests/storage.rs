@@ -691,18 +691,22 @@ fn error_missing_datafile() {
     assert!(matches!(read_storage(dir.join("none.sto")), Err(IoError::Read { .. })));
 }
 
+/// A motion "walk" of `osim`'s coordinates, 50 rows at 100 Hz, all zero but `column` at row `row`.
+fn still_motion(osim: &osc::io::osim::OsimModel, column: &str, row: usize, value: f64) -> Table {
+    let names = osim.model.dof_names().to_vec();
+    let n = 50;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
+    let mut columns = vec![vec![0.0; n]; names.len()];
+    columns[names.iter().position(|c| c == column).unwrap()][row] = value;
+    Table::new("walk", time, names, columns).unwrap()
+}
+
 /// A table read from a file knows the file (derived tables keep it, equality ignores it), and
 /// a NaN among its values is reported under the file's path, not the header's name.
 #[test]
 fn a_nan_in_a_motion_file_is_named_by_the_file() {
     let osim = osc::io::human_lower_body(1.75, 75.0).unwrap();
-    let names = osim.model.dof_names().to_vec();
-    let n = 50;
-    let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
-    let mut columns = vec![vec![0.0; n]; names.len()];
-    let knee = names.iter().position(|c| c == "knee_angle_r").unwrap();
-    columns[knee][20] = f64::NAN;
-    let made = Table::new("walk", time, names, columns).unwrap();
+    let made = still_motion(&osim, "knee_angle_r", 20, f64::NAN);
     assert_eq!(made.source(), None);
     let p = temp_path("nan.mot");
     write_storage(&p, &made).unwrap();
@@ -731,13 +735,8 @@ fn a_nan_in_a_motion_file_is_named_by_the_file() {
 fn an_implausible_coordinate_value_is_refused_by_name() {
     use osc::io::coordinate_splines::{CoordinateSplines, MAX_ROTATION, MAX_TRANSLATION};
     let osim = osc::io::human_lower_body(1.75, 75.0).unwrap();
-    let names = osim.model.dof_names().to_vec();
-    let n = 50;
-    let time: Vec<f64> = (0..n).map(|i| i as f64 * 0.01).collect();
     let with = |column: &str, value: f64, in_degrees: bool| {
-        let mut columns = vec![vec![0.0; n]; names.len()];
-        columns[names.iter().position(|c| c == column).unwrap()][30] = value;
-        let mut t = Table::new("walk", time.clone(), names.clone(), columns).unwrap();
+        let mut t = still_motion(&osim, column, 30, value);
         t.set_in_degrees(in_degrees);
         CoordinateSplines::new(&osim, &t, Some(6.0)).err().map(|e| e.to_string())
     };
