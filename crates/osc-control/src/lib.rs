@@ -24,6 +24,7 @@ pub mod optimal_feet;
 pub mod reference;
 pub mod settings;
 pub mod simulation;
+pub mod step_control;
 pub mod track;
 pub mod track_settings;
 pub mod tracking_result;

@@ -311,6 +311,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
         json!(r.feet.iter().zip(&r.optimal_feet_unconverged).map(|(f, n)| (f.body.clone(), json!(n))).collect::<Map<_, _>>()),
     );
     out.insert("regularised_steps".into(), json!(r.regularised_steps));
+    out.insert("halved_steps".into(), json!(r.halved_steps));
     out.insert("motion_repeated_instants_s".into(), json!(r.motion_repeated_instants));
     out.insert(
         "belt_velocity_estimate".into(),

@@ -28,12 +28,15 @@
 //! state (Anderson set points) advances once per step after the evaluation at its start. The matrix is
 //! factorised by a dense LU (it is not symmetric); the cost is a few microseconds at nv = 20.
 //! The step-halving study in `tests/track_convergence.rs` measures the order and the error at
-//! the default step; `benches/tracking.rs` the cost.
+//! the default step; `benches/tracking.rs` the cost. Where the contact law's normal force leaves
+//! the step's linearisation (a point sinking a millimetre in one step at push-off), the tracking
+//! loop takes the step again in halves ([`crate::step_control`]).
 
 use crate::controller::{FootTarget, OscController};
 use crate::dense_lu::DenseLu;
 use crate::error::ControlError;
 use crate::settings::JointTracking;
+use crate::step_control::MAX_HALVINGS;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector6};
 use osc_contact::{ContactModel, ContactOutput, ContactState};
 use osc_core::spatial::{skew, Force};
@@ -63,11 +66,19 @@ pub fn distal_dofs(model: &Model, contact: &ContactModel, frames: &[FrameId]) ->
     (0..nv).filter(|&k| moving[k] && !supporting[k]).collect()
 }
 
-/// Limits beyond which a run is declared diverged, and the step size.
+/// Limits beyond which a run is declared diverged, the step size, and when a step is taken
+/// again in halves ([`crate::step_control`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimulationSettings {
     /// Integration step \[s\].
     pub dt: f64,
+    /// Largest mismatch between a contact point's normal force after a step and the step's
+    /// linearisation of it, relative to the force (floor 10 N), before the step is taken again as
+    /// two half steps. Default 0.25 (ordinary steps stay below 0.01).
+    pub linearisation_tolerance: f64,
+    /// Levels of halving before a step is accepted as it is; 0: never taken again. Default 4
+    /// (down to 1/16 of `dt`).
+    pub max_halvings: usize,
     /// Deepest penetration of any contact point below the ground before the run stops \[m\].
     pub max_penetration: f64,
     /// Largest |v| entry (m/s or rad/s) before the run stops.
@@ -78,7 +89,14 @@ pub struct SimulationSettings {
 
 impl Default for SimulationSettings {
     fn default() -> Self {
-        SimulationSettings { dt: 1.0 / 600.0, max_penetration: 0.05, max_speed: 100.0, max_foot_error: 0.25 }
+        SimulationSettings {
+            dt: 1.0 / 600.0,
+            linearisation_tolerance: 0.25,
+            max_halvings: 4,
+            max_penetration: 0.05,
+            max_speed: 100.0,
+            max_foot_error: 0.25,
+        }
     }
 }
 
@@ -175,7 +193,15 @@ impl Simulator {
         if !(settings.dt.is_finite() && settings.dt > 0.0) {
             return Err(ControlError::InvalidSetting { name: "dt", value: settings.dt, reason: "must be finite and > 0" });
         }
+        if settings.max_halvings > MAX_HALVINGS {
+            return Err(ControlError::InvalidSetting {
+                name: "max_halvings",
+                value: settings.max_halvings as f64,
+                reason: "must be ≤ 10 (steps of dt/1024)",
+            });
+        }
         for (name, value) in [
+            ("linearisation_tolerance", settings.linearisation_tolerance),
             ("max_penetration", settings.max_penetration),
             ("max_speed", settings.max_speed),
             ("max_foot_error", settings.max_foot_error),

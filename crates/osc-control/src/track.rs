@@ -8,6 +8,7 @@ use crate::initial_state::initial_state;
 use crate::metrics::compute_metrics;
 use crate::reference::TrackingReference;
 use crate::simulation::{distal_dofs, SimulationSettings, Simulator, StepReference};
+use crate::step_control::{checked_step, SteppedLoop, StepStart};
 use crate::track_settings::{TrackSettings, BELT_GUARD};
 use crate::tracking_result::{FootSeries, PointSample, TrackingResult, WallTime};
 use nalgebra::{Matrix6, Vector6};
@@ -120,7 +121,7 @@ pub fn track(
     let (nq, nv) = (model.nq(), model.nv());
     let mut data = Data::new(model);
     let (mut q_ref, mut v_ref, mut a_ref) = (vec![0.0; nq], vec![0.0; nv], vec![0.0; nv]);
-    let mut targets: Vec<FootTarget> = (0..nfeet).map(|f| reference.foot_target(f, reference.t0)).collect();
+    let targets: Vec<FootTarget> = (0..nfeet).map(|f| reference.foot_target(f, reference.t0)).collect();
     reference.coordinates_into(reference.t0, &mut q_ref, &mut v_ref, &mut a_ref);
     let mut task = TaskSpace::new(model, &frames)?;
     let (mut q, mut v) = initial_state(model, &mut data, &mut task, &q_ref, &v_ref, &targets)?;
@@ -138,33 +139,44 @@ pub fn track(
     let grf_reference = reference_grf(&sim.contact, &rigid_feet, &reference, &initial_feet)?;
     let bodies = body_list(model);
     let mut rec = Recorder::new(nfeet, n);
-    let mut expected = vec![Force::zero(); nfeet];
     let mut regularised_steps = 0;
+    let mut halved_steps = 0;
+    let substeps = settings.substeps;
+    let time_of = |k: usize, sub: usize| reference.t0 + (k as f64 + sub as f64 / substeps as f64) * reference.h;
+    let dt = sim.settings.dt;
+    let mut starts: Vec<StepStart> = (0..=sim.settings.max_halvings).map(|_| StepStart::new(&sim, &q, &v)).collect();
+    let mut lp = TrackLoop {
+        model,
+        data: &mut data,
+        sim: &mut sim,
+        reference: &reference,
+        targets,
+        expected: vec![Force::zero(); nfeet],
+        q_ref,
+        v_ref,
+        a_ref,
+        rec: &mut rec,
+        record_applied_at: None,
+    };
+    lp.observe_at(time_of(0, 0), &q, &v)?;
     for k in 0..n {
-        for sub in 0..settings.substeps {
-            let time = reference.t0 + (k as f64 + sub as f64 / settings.substeps as f64) * reference.h;
-            for f in 0..nfeet {
-                targets[f] = reference.foot_target(f, time);
-                expected[f] = reference.expected_wrench(f, time, &targets[f].pose.trans);
-            }
-            reference.coordinates_into(time, &mut q_ref, &mut v_ref, &mut a_ref);
-            let r = StepReference { targets: &targets, expected: &expected, q: &q_ref, v: &v_ref, a: &a_ref };
-            sim.observe(model, &mut data, time, &q, &v, &r)?;
-            if sim.controller.task().min_pivot < 1e-6 {
+        for sub in 0..substeps {
+            // The state at `time`, observed (by the previous step, or above).
+            let time = time_of(k, sub);
+            if lp.sim.controller.task().min_pivot < 1e-6 {
                 regularised_steps += 1;
             }
             if sub == 0 {
-                rec.record(model, &data, &sim, &bodies, (&q, &v), &q_ref)?;
+                lp.rec.record(model, lp.data, lp.sim, &bodies, (&q, &v), &lp.q_ref)?;
             }
             if k + 1 == n {
                 break;
             }
-            sim.advance(model, &mut data, time, &mut q, &mut v, &r)?;
-            if sub == 0 {
-                rec.applied(model, &data, sim.applied.as_slice());
-            }
+            lp.record_applied_at = (sub == 0).then_some(time);
+            halved_steps += checked_step(&mut lp, &mut starts, 0, (time, time_of(k, sub + 1)), dt, &mut q, &mut v)?;
         }
     }
+    drop(lp);
     rec.last_residuals(model, &data);
     wall.simulate = t.elapsed().as_secs_f64();
 
@@ -207,6 +219,7 @@ pub fn track(
             .map(|f| f.iter().filter(|s| s.status != SampleStatus::Converged).count())
             .collect(),
         regularised_steps,
+        halved_steps,
         belt_estimate,
         belt_velocity: opt.belt_velocity,
         wall_time: wall,
@@ -383,6 +396,53 @@ fn body_list(model: &Model) -> Vec<(String, usize, Option<usize>)> {
     out
 }
 
+/// The simulation loop's side of [`checked_step`]: the reference at any time, the simulator and
+/// the recorder of the applied torques of each sample's first step.
+struct TrackLoop<'a, 'r> {
+    model: &'a Model,
+    data: &'a mut Data,
+    sim: &'a mut Simulator,
+    reference: &'a TrackingReference<'r>,
+    targets: Vec<FootTarget>,
+    expected: Vec<Force>,
+    q_ref: Vec<f64>,
+    v_ref: Vec<f64>,
+    a_ref: Vec<f64>,
+    rec: &'a mut Recorder,
+    /// The start time of the step whose applied torques are a sample's (`None`: a later
+    /// substep's).
+    record_applied_at: Option<f64>,
+}
+
+impl SteppedLoop for TrackLoop<'_, '_> {
+    fn observe_at(&mut self, t: f64, q: &[f64], v: &[f64]) -> Result<(), ControlError> {
+        for (f, (target, expected)) in self.targets.iter_mut().zip(self.expected.iter_mut()).enumerate() {
+            *target = self.reference.foot_target(f, t);
+            *expected = self.reference.expected_wrench(f, t, &target.pose.trans);
+        }
+        self.reference.coordinates_into(t, &mut self.q_ref, &mut self.v_ref, &mut self.a_ref);
+        let r = StepReference { targets: &self.targets, expected: &self.expected, q: &self.q_ref, v: &self.v_ref, a: &self.a_ref };
+        self.sim.observe(self.model, self.data, t, q, v, &r)
+    }
+
+    fn advance_by(&mut self, t: f64, dt: f64, q: &mut [f64], v: &mut [f64]) -> Result<(), ControlError> {
+        let r = StepReference { targets: &self.targets, expected: &self.expected, q: &self.q_ref, v: &self.v_ref, a: &self.a_ref };
+        let full = self.sim.settings.dt;
+        self.sim.settings.dt = dt;
+        let advanced = self.sim.advance(self.model, self.data, t, q, v, &r);
+        self.sim.settings.dt = full;
+        advanced?;
+        if self.record_applied_at == Some(t) {
+            self.rec.applied(self.model, self.data, self.sim.applied.as_slice());
+        }
+        Ok(())
+    }
+
+    fn simulator(&mut self) -> &mut Simulator {
+        self.sim
+    }
+}
+
 /// The per-sample series the loop records.
 struct Recorder {
     q: Vec<Vec<f64>>,
@@ -413,10 +473,16 @@ impl Recorder {
 
     /// Replaces the last sample's torques by those the step from it applied, and adds their
     /// residuals.
+    /// residuals; called again for the same sample (a step taken again), it replaces them.
     fn applied(&mut self, model: &Model, data: &Data, tau: &[f64]) {
         if let Some(t) = self.tau.last_mut() {
             t.copy_from_slice(tau);
-            self.residuals.push(residual_wrench(model, data, tau));
+            let w = residual_wrench(model, data, tau);
+            if self.residuals.len() < self.tau.len() {
+                self.residuals.push(w);
+            } else if let Some(last) = self.residuals.last_mut() {
+                *last = w;
+            }
         }
     }
 

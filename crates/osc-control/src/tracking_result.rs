@@ -94,6 +94,9 @@ pub struct TrackingResult {
     /// Simulation steps whose task-space inverse needed regularisation (smallest pivot of
     /// `J M⁻¹ Jᵀ` below 1e-8 relative): near-singular foot Jacobians.
     pub regularised_steps: usize,
+    /// Steps taken again as half steps where the contact law's linearisation failed
+    /// ([`crate::step_control`]), counting each level.
+    pub halved_steps: usize,
     /// The belt velocity read from the measured feet ([`osc_opt::estimate_belt_velocity`]);
     /// `None` where no foot is loaded. Whether it was used is [`crate::TrackSettings::estimate_belt`].
     pub belt_estimate: Option<osc_opt::BeltEstimate>,
