@@ -8,8 +8,8 @@
 //! each step compares every point's normal force with the start's linearisation along the
 //! motion the step made, `F_n + ∂F_n/∂h Δh + ∂F_n/∂ḣ Δḣ`; where they differ by more than
 //! [`crate::SimulationSettings::linearisation_tolerance`] of the force (default a quarter; floor
-//! [`FORCE_FLOOR`]), the step is taken again as two half steps, each checked the same way, down
-//! to [`crate::SimulationSettings::max_halvings`] levels (default 4). On subject01's right stride
+//! [`FORCE_FLOOR`]), or where the step diverged, the step is taken again as two half steps, each
+//! checked the same way, down to [`crate::SimulationSettings::max_halvings`] levels (default 4). On subject01's right stride
 //! the mismatch has a median of 6·10⁻⁴ and a largest of 0.18 (at the push-offs, 0.77 and 1.38 s):
 //! no step is taken again and nothing changes, bit for bit. On the built-in trial the default
 //! step reaches 0.25–1.6 at push-off, where it is halved.
@@ -106,7 +106,8 @@ pub trait SteppedLoop {
 
 /// One step of `dt` from `t` (observed there) to `t_end` (the caller's clock, `t + dt` up to
 /// rounding), ending observed at `t_end`; taken again as two checked half steps where the
-/// linearisation check fails, `level` halvings deep at most the simulator's `max_halvings`
+/// linearisation check fails or the step diverged ([`ControlError::Diverged`], returned as it
+/// is at the last level), `level` halvings deep at most the simulator's `max_halvings`
 /// (and `starts.len() − 1`). `starts[level]` keeps the start of a step at that level. Returns
 /// how many steps were taken again.
 pub fn checked_step<L: SteppedLoop>(
@@ -119,12 +120,16 @@ pub fn checked_step<L: SteppedLoop>(
     v: &mut [f64],
 ) -> Result<usize, ControlError> {
     starts[level].save(lp.simulator(), q, v);
-    lp.advance_by(t, dt, q, v)?;
-    lp.observe_at(t_end, q, v)?;
+    let outcome = lp.advance_by(t, dt, q, v).and_then(|()| lp.observe_at(t_end, q, v));
     let sim = lp.simulator();
     let (tolerance, levels) = (sim.settings.linearisation_tolerance, sim.settings.max_halvings);
-    if level >= levels.min(starts.len() - 1) || starts[level].linearisation_error(sim) <= tolerance {
-        return Ok(0);
+    let last_level = level >= levels.min(starts.len() - 1);
+    match outcome {
+        // A step that diverged is taken again in halves too, while levels are left.
+        Err(ControlError::Diverged { .. }) if !last_level => {}
+        Err(e) => return Err(e),
+        Ok(()) if last_level || starts[level].linearisation_error(sim) <= tolerance => return Ok(0),
+        Ok(()) => {}
     }
     starts[level].restore(lp.simulator(), q, v);
     lp.observe_at(t, q, v)?;
