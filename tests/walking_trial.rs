@@ -128,8 +128,8 @@ fn the_demo_trial_tracks_through_and_is_compared_with_the_truth() {
 /// Issue 5's known answer on a whole walking stride: on the trial without offsets and noise,
 /// unfiltered, the optimal feet should be the true feet (whose contact forces the GRF are).
 #[test]
-#[ignore = "not met: on the ideal trial (measured feet 0.18 mm RMS from the truth) the optimal feet are 3.9 / 4.2 mm RMS \
-            from the true ones (6.4 / 5.4 before the dense QPs), most stance samples Stalled. The contact evaluation is not the cause (the rigid foot equals \
+#[ignore = "not met: on the ideal trial (measured feet 0.18 mm RMS from the truth) the optimal feet are 5.4 / 4.7 mm RMS \
+            from the true ones (trial remade 2026-12-22; 3.9 / 4.2 before, 6.4 / 5.4 before the dense QPs), most stance samples Stalled. The contact evaluation is not the cause (the rigid foot equals \
             the full model to 1e-12), the data are: along the measured feet (the 120 Hz motion interpolated to 600 Hz; the \
             contact state carried along them) \
             the model's stance force differs from the measured GRF by 9 / 29 N RMS (max 41 / 108 N), which the solver \

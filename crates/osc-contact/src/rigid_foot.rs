@@ -18,7 +18,7 @@ use crate::contact_model::{ContactModel, ContactState, FootId};
 use crate::error::{ContactError, Result};
 use crate::law::PointState;
 use crate::output::{GroundReaction, PointContact};
-use nalgebra::{Matrix3x6, Matrix6, RowVector6};
+use nalgebra::{Matrix3x6, Matrix6};
 use osc_core::spatial::{skew, Force, Matrix3, Motion, Se3, Vector3};
 use osc_core::{get_frame_placement, Data, Model};
 
@@ -227,45 +227,54 @@ impl RigidFoot {
         let (_, gamma) = law.application_offset();
         let o = pose.trans;
         let id = Matrix3::identity();
-        let mut i0 = Matrix3x6::zeros();
-        i0.fixed_view_mut::<3, 3>(0, 0).copy_from(&id);
         let wx = skew(&twist.ang);
-        let (mut df, mut dm) = (Matrix3x6::zeros(), Matrix3x6::zeros());
-        let (mut dfv, mut dmv) = (Matrix3x6::zeros(), Matrix3x6::zeros());
+        // With δx = T δc (T = 1 + γ n nᵀ: the application point rides on the height), δc =
+        // [1, −[s]×] [δp; δθ], δr = δx − [1, 0], the slip δw = P [ω]× δr and the tangential
+        // position δp_t = P δx (P = 1 − n nᵀ), a point's force derivative is
+        // `δf = a nᵀ δc + E [ω]× δr + (∂F_t/∂p_t) P δx` with a = n ∂F_n/∂h + ∂F_t/∂h and
+        // E = (n ∂F_n/∂ḣ + ∂F_t/∂ḣ) nᵀ + (∂F_t/∂w) P, so δf = C δc − [E[ω]×, 0] with
+        // C = a nᵀ + ((∂F_t/∂p_t) P + E[ω]×) T; and for the twist δf = E [1, −[r]×] [δv; δω].
+        // The 3 × 3 blocks cost a third of the 3 × 6 chain they replace (same derivative).
+        let p = id - n * nt;
+        let t = id + n * nt * gamma;
+        let (mut df_p, mut df_th, mut dm_p, mut dm_th) = (Matrix3::zeros(), Matrix3::zeros(), Matrix3::zeros(), Matrix3::zeros());
+        let (mut dfv_v, mut dfv_w, mut dmv_v, mut dmv_w) = (Matrix3::zeros(), Matrix3::zeros(), Matrix3::zeros(), Matrix3::zeros());
         for (k, b) in self.local.iter().enumerate() {
             let s = pose.rot * b;
             let pc = &out.points[k];
             let (x, f) = (pc.position, pc.force_world);
             let (_, jac) = law.force_jacobian(&pc.kinematics, &state.points[self.first + k]);
             let r = x - o;
-
-            // Pose derivatives (3 × 6 blocks, columns [δp; δθ]).
-            let mut dc = i0;
-            dc.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&s)));
-            let dh: RowVector6<f64> = nt * dc;
-            let dx = dc + n * dh * gamma;
-            let dr = dx - i0;
-            let du = wx * dr;
-            let dhd: RowVector6<f64> = nt * du;
-            let dw = du - n * dhd;
-            let dpt = dx - n * (nt * dx);
-            let dfi = n * (dh * jac.dn_dh + dhd * jac.dn_dhdot)
-                + jac.dt_dh * dh
-                + jac.dt_dhdot * dhd
-                + jac.dt_dpos * dpt
-                + jac.dt_dslip * dw;
-            df += dfi;
-            dm += -skew(&f) * dr + skew(&r) * dfi;
-
-            // Twist derivatives (columns [v; ω]).
-            let mut duv = i0;
-            duv.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-skew(&r)));
-            let dhdv: RowVector6<f64> = nt * duv;
-            let dwv = duv - n * dhdv;
-            let dfvi = n * dhdv * jac.dn_dhdot + jac.dt_dhdot * dhdv + jac.dt_dslip * dwv;
-            dfv += dfvi;
-            dmv += skew(&r) * dfvi;
+            let (sx, rx) = (skew(&s), skew(&r));
+            let a = n * jac.dn_dh + jac.dt_dh;
+            let e = (n * jac.dn_dhdot + jac.dt_dhdot) * nt + jac.dt_dslip * p;
+            let ew = e * wx;
+            let c = a * nt + (jac.dt_dpos * p + ew) * t;
+            let cs = c * sx;
+            // Pose: δf = [C − E[ω]×, −C[s]×]; δm = −[f]× δr + [r]× δf with
+            // δr = [γ n nᵀ, −T[s]×].
+            let dfp = c - ew;
+            df_p += dfp;
+            df_th -= cs;
+            dm_p += rx * dfp - f.cross(&n) * nt * gamma;
+            dm_th += skew(&f) * t * sx - rx * cs;
+            // Twist: δf = [E, −E[r]×], δm = [r]× δf.
+            let er = e * rx;
+            dfv_v += e;
+            dfv_w -= er;
+            dmv_v += rx * e;
+            dmv_w -= rx * er;
         }
+        let block = |p: &Matrix3<f64>, th: &Matrix3<f64>| {
+            let mut m = Matrix3x6::zeros();
+            m.fixed_view_mut::<3, 3>(0, 0).copy_from(p);
+            m.fixed_view_mut::<3, 3>(0, 3).copy_from(th);
+            m
+        };
+        let (df, mut dm) = (block(&df_p, &df_th), block(&dm_p, &dm_th));
+        let (dfv, mut dmv) = (block(&dfv_v, &dfv_w), block(&dmv_v, &dmv_w));
+        let mut i0 = Matrix3x6::zeros();
+        i0.fixed_view_mut::<3, 3>(0, 0).copy_from(&id);
         // About the requested point.
         if let WrenchPoint::World(p) = about {
             let op = skew(&(o - p));
