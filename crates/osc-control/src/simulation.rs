@@ -100,6 +100,33 @@ impl Default for SimulationSettings {
     }
 }
 
+impl SimulationSettings {
+    /// Every value in range (what [`Simulator::new`] and `TrackSettings::build` check).
+    pub fn check(&self) -> Result<(), ControlError> {
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return Err(ControlError::InvalidSetting { name: "dt", value: self.dt, reason: "must be finite and > 0" });
+        }
+        if self.max_halvings > MAX_HALVINGS {
+            return Err(ControlError::InvalidSetting {
+                name: "max_halvings",
+                value: self.max_halvings as f64,
+                reason: "must be ≤ 10 (steps of dt/1024)",
+            });
+        }
+        for (name, value) in [
+            ("linearisation_tolerance", self.linearisation_tolerance),
+            ("max_penetration", self.max_penetration),
+            ("max_speed", self.max_speed),
+            ("max_foot_error", self.max_foot_error),
+        ] {
+            if !(value > 0.0) {
+                return Err(ControlError::InvalidSetting { name, value, reason: "must be > 0" });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// What the step needs from the reference at the step's start time.
 pub struct StepReference<'a> {
     pub targets: &'a [FootTarget],
@@ -190,26 +217,7 @@ impl Simulator {
         contact: ContactModel,
         settings: SimulationSettings,
     ) -> Result<Self, ControlError> {
-        if !(settings.dt.is_finite() && settings.dt > 0.0) {
-            return Err(ControlError::InvalidSetting { name: "dt", value: settings.dt, reason: "must be finite and > 0" });
-        }
-        if settings.max_halvings > MAX_HALVINGS {
-            return Err(ControlError::InvalidSetting {
-                name: "max_halvings",
-                value: settings.max_halvings as f64,
-                reason: "must be ≤ 10 (steps of dt/1024)",
-            });
-        }
-        for (name, value) in [
-            ("linearisation_tolerance", settings.linearisation_tolerance),
-            ("max_penetration", settings.max_penetration),
-            ("max_speed", settings.max_speed),
-            ("max_foot_error", settings.max_foot_error),
-        ] {
-            if !(value > 0.0) {
-                return Err(ControlError::InvalidSetting { name, value, reason: "must be > 0" });
-            }
-        }
+        settings.check()?;
         let nv = model.nv();
         let task_dim = controller.task().dim();
         let controller_feet = controller.task().frames().len();

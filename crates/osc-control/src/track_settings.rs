@@ -262,6 +262,7 @@ impl TrackSettingsBuilder {
         if s.substeps == 0 {
             return Err(ControlError::InvalidSetting { name: "substeps", value: 0.0, reason: "must be ≥ 1" });
         }
+        s.simulation.check()?;
         for (name, value) in [
             ("settle_time", s.settle_time),
             ("stance_threshold", s.stance_threshold),

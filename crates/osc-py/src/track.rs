@@ -34,7 +34,7 @@ pub fn control_error(py: Python<'_>, e: ControlError) -> PyErr {
     }
 }
 
-const SETTING_KEYS: [&str; 26] = [
+const SETTING_KEYS: [&str; 28] = [
     "belt_velocity",
     "ground_height",
     "sample_rate",
@@ -45,6 +45,8 @@ const SETTING_KEYS: [&str; 26] = [
     "sole_pairs",
     "level_soles",
     "substeps",
+    "max_halvings",
+    "linearisation_tolerance",
     "settle_time",
     "stance_threshold",
     "foot_kp",
@@ -80,7 +82,8 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
         },
     };
     let mut b = preset()?;
-    let mut controller = preset()?.build().map_err(|e| control_error(py, e))?.controller;
+    let base = preset()?.build().map_err(|e| control_error(py, e))?;
+    let (mut controller, mut simulation) = (base.controller, base.simulation);
     let (mut foot_kv, mut joint_kv) = (None, None);
     let mut law_name: Option<String> = None;
     let mut law_parameters: Option<Bound<'_, PyAny>> = None;
@@ -117,6 +120,15 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             "sole_pairs" => b.sole_pairs(read_sole_pairs(py, "settings['sole_pairs']", &value)?),
             "level_soles" => b.level_soles(value.extract().map_err(|_| input_error(py, format!("settings['level_soles']: expected a bool, got {}", type_name(&value))))?),
             "substeps" => b.substeps(value.extract().map_err(|_| input_error(py, "settings['substeps']: expected an integer ≥ 1"))?),
+            "max_halvings" => {
+                simulation.max_halvings =
+                    value.extract().map_err(|_| input_error(py, "settings['max_halvings']: expected an integer ≥ 0"))?;
+                b
+            }
+            "linearisation_tolerance" => {
+                simulation.linearisation_tolerance = num(&value)?;
+                b
+            }
             "settle_time" => b.settle_time(num(&value)?),
             "stance_threshold" => b.stance_threshold(num(&value)?),
             "law" => {
@@ -204,7 +216,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
         cb = cb.coordinate_gains(&g.coordinate, g.kp, Some(g.kv));
     }
     let controller = cb.build().map_err(|e| control_error(py, e))?;
-    b.controller(controller).build().map_err(|e| control_error(py, e))
+    b.controller(controller).simulation(simulation).build().map_err(|e| control_error(py, e))
 }
 
 fn table_or_path(py: Python<'_>, what: &str, obj: &Bound<'_, PyAny>) -> PyResult<Result<Arc<osc_io::table::Table>, PathBuf>> {

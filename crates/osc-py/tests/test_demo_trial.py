@@ -136,3 +136,23 @@ def test_osc_gait_demo_says_how_far_from_the_truth(tmp_path: Path, capsys: pytes
     assert len(lines) == 1
     measured = float(lines[0].split("measured ")[1].split("°")[0])
     assert measured == pytest.approx(2.2, abs=0.5)  # the offsets (2–3° on the biased ones) and the 6 Hz low-pass
+
+
+def test_halved_steps_are_counted_and_can_be_turned_off(trial: osc.DemoTrial) -> None:
+    """The built-in trial's push-offs need steps taken again in halves (counted in the metrics);
+    where none is needed, max_halvings=0 gives the same motion; bad values are InputErrors."""
+    whole = osc.track(trial.model, trial.motion, trial.external_loads, settings=trial.settings, time_range=trial.time_range)
+    assert whole.metrics["halved_steps"] > 0
+    calm = (1.25, 1.45)  # right mid-stance, left swing: no step halved
+    checked = osc.track(trial.model, trial.motion, trial.external_loads, settings=trial.settings, time_range=calm)
+    plain = osc.track(trial.model, trial.motion, trial.external_loads, settings={**trial.settings, "max_halvings": 0}, time_range=calm)
+    assert checked.metrics["halved_steps"] == plain.metrics["halved_steps"] == 0
+    np.testing.assert_array_equal(checked.q, plain.q)
+    for key, value, fragment in [
+        ("max_halvings", -1, "settings['max_halvings']: expected an integer ≥ 0"),
+        ("max_halvings", 11, "max_halvings"),
+        ("linearisation_tolerance", 0.0, "linearisation_tolerance"),
+        ("linearisation_tolerance", float("nan"), "linearisation_tolerance"),
+    ]:
+        with pytest.raises(osc.InputError, match=fragment.replace("[", r"\[").replace("]", r"\]")):
+            osc.track(trial.model, trial.motion, trial.external_loads, settings={**trial.settings, key: value}, time_range=calm)

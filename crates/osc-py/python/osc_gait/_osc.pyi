@@ -530,7 +530,10 @@ def track(
       ``expected_wrench`` ("measured": the measured GRF fed forward, METHOD §3; "model": the
       contact model's at the current state);
     - reference and step: ``reference_load_weight``, ``reference_transition`` (window s, weight),
-      ``substeps``; ``refinement`` (the optimal feet's stance-wide refinement, as
+      ``substeps``, ``max_halvings`` (levels a step may be taken again in halves where the
+      contact's normal forces leave its linearisation or it diverges; default 4, 0: never;
+      ``metrics["halved_steps"]`` counts them) and ``linearisation_tolerance`` (that mismatch,
+      relative to the force; default 0.25); ``refinement`` (the optimal feet's stance-wide refinement, as
       ``optimal_foot_trajectories``'), ``weak_direction_stiffness`` (experimental, as
       ``optimal_foot_trajectories``').
 
