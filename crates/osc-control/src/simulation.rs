@@ -38,7 +38,7 @@ use crate::error::ControlError;
 use crate::settings::JointTracking;
 use crate::step_control::MAX_HALVINGS;
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix6, Vector6};
-use osc_contact::{ContactModel, ContactOutput, ContactState};
+use osc_contact::{ContactModel, ContactOutput, ContactState, PointJacobian};
 use osc_core::spatial::{skew, Force};
 use osc_core::model::NO_DOF;
 use osc_core::{get_frame_placement, integrate, Data, FrameId, Model};
@@ -146,6 +146,9 @@ pub struct Simulator {
     pub contact_state: ContactState,
     /// The contact evaluation at the start of the last step.
     pub contact_output: ContactOutput,
+    /// Per contact point, the law's derivatives at that evaluation (for the step's
+    /// linearisation and the check of it, [`crate::step_control`]).
+    pub point_jacobians: Vec<PointJacobian>,
     pub settings: SimulationSettings,
     /// `[nv]` the accelerations of the last step.
     pub acceleration: DVector<f64>,
@@ -239,10 +242,12 @@ impl Simulator {
         let distal_dofs = distal_dofs(model, &contact, controller.task().frames());
         let contact_state = contact.new_state(model, data)?;
         let contact_output = ContactOutput::new(&contact);
+        let point_jacobians = vec![PointJacobian::default(); contact.points().len()];
         Ok(Simulator {
             controller,
             contact_state,
             contact_output,
+            point_jacobians,
             contact,
             settings,
             acceleration: DVector::zeros(nv),
@@ -375,6 +380,10 @@ impl Simulator {
         };
         self.controller.compute(model, data, q, v, reference.targets, expected, (reference.q, reference.v, reference.a))?;
         self.contact.evaluate(model, data, &self.contact_state, &mut self.contact_output)?;
+        let law = self.contact.law();
+        for ((jac, pc), ps) in self.point_jacobians.iter_mut().zip(&self.contact_output.points).zip(&self.contact_state.points) {
+            *jac = law.force_jacobian(&pc.kinematics, ps).1;
+        }
         // The contact's generalized forces the controller compensates from the model: all of
         // them (Model), or those on the distal dofs, which the measured wrench on the foot
         // frame cannot reach (Measured).
@@ -443,10 +452,9 @@ impl Simulator {
         // The set points move with the belt over the step (`advance_state`): the shear spring at
         // the step's end pulls towards `p0 + v_belt dt`, i.e. `−∂F_t/∂p_t · v_belt dt` more.
         let belt_step = p * ground.belt_velocity() * self.settings.dt;
-        let law = self.contact.law();
         for (i, pt) in self.contact.points().iter().enumerate() {
             let pc = &self.contact_output.points[i];
-            let (_, jac) = law.force_jacobian(&pc.kinematics, &self.contact_state.points[i]);
+            let jac = &self.point_jacobians[i];
             let a_x = n * (jac.dn_dh * n.transpose()) + jac.dt_dh * n.transpose() + jac.dt_dpos * p;
             let a_u = n * (jac.dn_dhdot * n.transpose()) + jac.dt_dhdot * n.transpose() + jac.dt_dslip * p;
             let x = pc.position;

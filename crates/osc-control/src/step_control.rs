@@ -61,11 +61,9 @@ impl StepStart {
         self.q.copy_from_slice(q);
         self.v.copy_from_slice(v);
         self.state.points.copy_from_slice(&sim.contact_state.points);
-        let law = sim.contact.law();
-        for ((n, pc), ps) in self.normal.iter_mut().zip(&sim.contact_output.points).zip(&sim.contact_state.points) {
-            let (f, jac) = law.force_jacobian(&pc.kinematics, ps);
+        for ((n, pc), jac) in self.normal.iter_mut().zip(&sim.contact_output.points).zip(&sim.point_jacobians) {
             *n = NormalStart {
-                force: f.normal,
+                force: pc.force.normal,
                 height: pc.kinematics.height,
                 normal_velocity: pc.kinematics.normal_velocity,
                 dn_dh: jac.dn_dh,
