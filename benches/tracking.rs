@@ -6,7 +6,9 @@
 //!   same step every iteration;
 //! - `track_subject01_right_stride`: the whole `track` of the right stride 0.618–1.852 s (with
 //!   0.1 s settling): filtering, measured feet, optimal foot trajectories, simulation, inverse
-//!   dynamics and metrics;
+//!   dynamics and metrics, each foot's optimal trajectory on its own thread (`parallel_feet`);
+//! - `track_subject01_right_stride_one_thread`: the same on one thread (`parallel_feet` off),
+//!   the same results;
 //! - `track_subject01_right_stride_accurate`: the same with `accurate_settings()` of
 //!   `tests/track_support` (weak directions held at 1e5 N/m, refined optimal feet with Simbody's
 //!   set-point rule, the model's expected wrench, foot Kp 3e5), the configuration that meets the
@@ -42,6 +44,10 @@ fn tracking(c: &mut Criterion) {
     group.sample_size(10).measurement_time(std::time::Duration::from_secs(10));
     group.bench_function("track_subject01_right_stride", |b| {
         b.iter(|| track(&trial.osim, black_box(&trial.motion), &trial.loads, &settings, Some(STRIDE)).unwrap())
+    });
+    let one_thread = track_support::settings().parallel_feet(false).build().unwrap();
+    group.bench_function("track_subject01_right_stride_one_thread", |b| {
+        b.iter(|| track(&trial.osim, black_box(&trial.motion), &trial.loads, &one_thread, Some(STRIDE)).unwrap())
     });
     let accurate = accurate_settings().build().unwrap();
     group.bench_function("track_subject01_right_stride_accurate", |b| {

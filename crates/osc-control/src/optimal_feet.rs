@@ -1,10 +1,11 @@
 //! The optimal foot trajectories of a measurement and their smooth motions (pose, twist,
 //! acceleration per sample): the solver of METHOD §5 followed by the SO(3)-aware smoothing
-//! differentiation the controller's references need.
+//! differentiation the controller's references need, each foot on its own thread with
+//! `Settings::parallel_feet`.
 
 use crate::error::ControlError;
 use osc_contact::{ContactModel, RigidFoot};
-use osc_opt::{differentiate, FootMotion, FootTrajectorySolver, Measurement, Settings, Solution};
+use osc_opt::{differentiate, map_feet, FootMotion, FootTrajectorySolver, Measurement, Settings, Solution};
 
 /// Solves `measurement` and differentiates each foot's optimal poses (cutoff
 /// `settings.differentiation_cutoff`).
@@ -16,13 +17,9 @@ pub fn optimal_foot_motions(
 ) -> Result<(Solution, Vec<Vec<FootMotion>>), ControlError> {
     let mut solver = FootTrajectorySolver::new(settings.clone(), contact, rigid_feet)?;
     let solution = solver.solve(measurement)?;
-    let motions = solution
-        .feet
-        .iter()
-        .map(|foot| {
-            let poses: Vec<_> = foot.iter().map(|s| s.pose).collect();
-            differentiate(&solution.time, &poses, settings.differentiation_cutoff)
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let motions = map_feet(settings.parallel_feet, &solution.feet, |foot| {
+        let poses: Vec<_> = foot.iter().map(|s| s.pose).collect();
+        differentiate(&solution.time, &poses, settings.differentiation_cutoff)
+    })?;
     Ok((solution, motions))
 }

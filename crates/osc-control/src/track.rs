@@ -21,7 +21,7 @@ use osc_io::inverse_dynamics::{inverse_dynamics_of, AppliedLoads};
 use osc_io::osim::OsimModel;
 use osc_io::table::Table;
 use crate::foot_flat::foot_flat_poses;
-use osc_opt::{differentiate, estimate_belt_velocity, measurement_of, BeltEstimate, opensim_contact, opensim_contact_levelled, FootTrajectorySolver, OpenSimFoot, SampleStatus};
+use osc_opt::{differentiate, estimate_belt_velocity, measurement_of, BeltEstimate, FootMotion, opensim_contact, opensim_contact_levelled, FootTrajectorySolver, OpenSimFoot, SampleStatus, Solution};
 use std::time::Instant;
 
 fn bad(msg: String) -> ControlError {
@@ -79,31 +79,7 @@ pub fn track(
     let mut solver = FootTrajectorySolver::new(opt.clone(), &contact, rigid_feet.clone())?;
     let solution = solver.solve(&measurement)?;
     let body_weight = model.total_mass() * model.gravity().norm();
-    let motions = solution
-        .feet
-        .iter()
-        .map(|foot| {
-            let poses: Vec<_> = foot.iter().map(|s| s.pose).collect();
-            let (window, eps) = settings.reference_transition;
-            if settings.reference_load_weight == 0.0 && (window == 0.0 || eps == 1.0) {
-                return Ok(differentiate(&solution.time, &poses, opt.differentiation_cutoff)?);
-            }
-            let mut w: Vec<f64> = foot
-                .iter()
-                .map(|s| 1.0 + settings.reference_load_weight * (s.measured_grf.normal_force.max(0.0) / body_weight).powi(4))
-                .collect();
-            // Within `window` of a stance/swing switch the spline may leave the samples.
-            let half = (window * opt.sample_rate).round() as usize;
-            let mut near = vec![false; foot.len()];
-            for k in 1..foot.len() {
-                if foot[k].stance != foot[k - 1].stance {
-                    near[k.saturating_sub(half)..(k + half).min(foot.len())].iter_mut().for_each(|x| *x = true);
-                }
-            }
-            w.iter_mut().zip(&near).filter(|(_, n)| **n).for_each(|(x, _)| *x *= eps);
-            Ok(osc_opt::differentiate_weighted(&solution.time, &poses, opt.differentiation_cutoff, Some(&w))?)
-        })
-        .collect::<Result<Vec<_>, ControlError>>()?;
+    let motions = reference_motions(&solution, settings, &opt, body_weight)?;
     wall.optimal_feet = t.elapsed().as_secs_f64();
 
     // Simulate.
@@ -229,6 +205,34 @@ pub fn track(
     result.wall_time.total = start.elapsed().as_secs_f64();
     result.metrics = compute_metrics(&result, sim.contact.law(), settings)?;
     Ok(result)
+}
+
+/// The feet's reference motions: each foot's optimal poses differentiated smoothly (weighted
+/// towards the loaded samples and freed near the stance/swing switches, as the settings say),
+/// each foot on its own thread with `parallel_feet`.
+fn reference_motions(solution: &Solution, settings: &TrackSettings, opt: &osc_opt::Settings, body_weight: f64) -> Result<Vec<Vec<FootMotion>>, ControlError> {
+    let motions = osc_opt::map_feet(opt.parallel_feet, &solution.feet, |foot| {
+        let poses: Vec<_> = foot.iter().map(|s| s.pose).collect();
+        let (window, eps) = settings.reference_transition;
+        if settings.reference_load_weight == 0.0 && (window == 0.0 || eps == 1.0) {
+            return differentiate(&solution.time, &poses, opt.differentiation_cutoff);
+        }
+        let mut w: Vec<f64> = foot
+            .iter()
+            .map(|s| 1.0 + settings.reference_load_weight * (s.measured_grf.normal_force.max(0.0) / body_weight).powi(4))
+            .collect();
+        // Within `window` of a stance/swing switch the spline may leave the samples.
+        let half = (window * opt.sample_rate).round() as usize;
+        let mut near = vec![false; foot.len()];
+        for k in 1..foot.len() {
+            if foot[k].stance != foot[k - 1].stance {
+                near[k.saturating_sub(half)..(k + half).min(foot.len())].iter_mut().for_each(|x| *x = true);
+            }
+        }
+        w.iter_mut().zip(&near).filter(|(_, n)| **n).for_each(|(x, _)| *x *= eps);
+        osc_opt::differentiate_weighted(&solution.time, &poses, opt.differentiation_cutoff, Some(&w))
+    })?;
+    Ok(motions)
 }
 
 /// The belt velocity read from the measured feet (`None` where no foot is loaded, unless it is to

@@ -250,6 +250,12 @@ impl TrackSettingsBuilder {
         self.opt = self.opt.weak_direction_stiffness(stiffness);
         self
     }
+    /// Solve and differentiate each foot's optimal trajectory on its own thread
+    /// ([`osc_opt::Settings::parallel_feet`]; the same results, default on).
+    pub fn parallel_feet(mut self, on: bool) -> Self {
+        self.opt = self.opt.parallel_feet(on);
+        self
+    }
     /// Read the belt velocity from the measured feet ([`TrackSettings::estimate_belt`]).
     pub fn estimate_belt_velocity(mut self, on: bool) -> Self {
         self.s.estimate_belt = on;

@@ -79,6 +79,10 @@ pub struct Settings {
     /// further from the measured GRF (the refinement takes most of it back): BENCHMARKS.md,
     /// "Weak directions". `None` (default): every direction follows the wrench.
     pub weak_direction_stiffness: Option<f64>,
+    /// Solve (and refine, and differentiate) each foot on its own thread. The feet are
+    /// independent, so the results are identical either way; off, everything runs on the
+    /// caller's thread (for callers that already run one track per core). Default on.
+    pub parallel_feet: bool,
 }
 
 /// How the solver solves each SQP iteration's QP (the same QP either way).
@@ -172,6 +176,7 @@ impl SettingsBuilder {
                 qp_solver: QpSolver::Dense,
                 refinement: None,
                 weak_direction_stiffness: None,
+                parallel_feet: true,
             },
             clearance: None,
         }
@@ -254,6 +259,11 @@ impl SettingsBuilder {
     /// [`Settings::weak_direction_stiffness`].
     pub fn weak_direction_stiffness(mut self, stiffness: Option<f64>) -> Self {
         self.s.weak_direction_stiffness = stiffness;
+        self
+    }
+    /// [`Settings::parallel_feet`].
+    pub fn parallel_feet(mut self, on: bool) -> Self {
+        self.s.parallel_feet = on;
         self
     }
 

@@ -532,11 +532,21 @@ impl FootQp {
 pub struct FootTrajectorySolver {
     settings: Settings,
     contact: ContactModel,
-    feet: Vec<RigidFoot>,
-    qps: Vec<FootQp>,
-    evals: Vec<FootEvaluation>,
-    /// Per foot, the line search's trial evaluation (swapped with `evals` when accepted).
-    trials: Vec<FootEvaluation>,
+    feet: Vec<FootWorker>,
+}
+
+/// One foot's part of the solver: its rigid foot, its QPs and its evaluations. A foot's samples
+/// read only its own measurement and contact points, so the feet are solved independently (on
+/// their own threads with [`Settings::parallel_feet`]).
+struct FootWorker {
+    /// The foot's index in the contact model.
+    index: usize,
+    foot: RigidFoot,
+    qp: FootQp,
+    /// The evaluation at the current iterate.
+    eval: FootEvaluation,
+    /// The line search's trial evaluation (swapped with `eval` when accepted).
+    trial: FootEvaluation,
 }
 
 /// One measured sample as the wrench equations see it: its force-plate summary, stance (normal
@@ -587,9 +597,8 @@ impl FootTrajectorySolver {
         }
         let (wp, wr) = (settings.position_weight, settings.rotation_weight);
         let h = [wp, wp, wp, wr, wr, wr];
-        let mut qps = Vec::new();
-        let mut evals = Vec::new();
-        for (k, f) in feet.iter().enumerate() {
+        let mut workers = Vec::with_capacity(feet.len());
+        for (k, f) in feet.into_iter().enumerate() {
             if f.foot().0 != k {
                 return Err(OptError::BadFoot {
                     index: k,
@@ -597,11 +606,11 @@ impl FootTrajectorySolver {
                 });
             }
             let slack = if settings.wrench_penalty.is_some() { 1.0 } else { SLACK_WEIGHT };
-            qps.push(FootQp::new(k, f.points().len(), &h, slack)?);
-            evals.push(FootEvaluation::new(f));
+            let qp = FootQp::new(k, f.points().len(), &h, slack)?;
+            let eval = FootEvaluation::new(&f);
+            workers.push(FootWorker { index: k, qp, trial: eval.clone(), eval, foot: f });
         }
-        let trials = evals.clone();
-        Ok(FootTrajectorySolver { settings, contact, feet, qps, evals, trials })
+        Ok(FootTrajectorySolver { settings, contact, feet: workers })
     }
 
     pub fn settings(&self) -> &Settings {
@@ -645,70 +654,79 @@ impl FootTrajectorySolver {
         Ok(())
     }
 
-    /// Solves every sample of `m` in sequence, both feet, with warm starts and the contact state
-    /// carried forward (reset at the first sample's measured poses).
+    /// Solves every sample of `m` in sequence, each foot with warm starts and its contact state
+    /// carried forward (reset at the first sample's measured pose), then refines each foot where
+    /// the settings ask. With [`Settings::parallel_feet`] each foot runs on its own thread; the
+    /// results are the same either way.
     pub fn solve(&mut self, m: &Measurement) -> Result<Solution> {
         self.check(m)?;
         let start = Instant::now();
+        let (settings, contact) = (&self.settings, &self.contact);
+        let solved = crate::per_foot::map_feet(settings.parallel_feet, &mut self.feet, |w| w.solve_foot(settings, contact, m))?;
+        let (feet, refinement) = solved.into_iter().unzip::<_, _, Vec<_>, Vec<_>>();
+        let refinement = refinement.into_iter().flatten().collect();
+        Ok(Solution { time: m.time.clone(), feet, wall_time: start.elapsed().as_secs_f64(), refinement })
+    }
+}
+
+impl FootWorker {
+    /// This foot's samples of `m` in sequence, and the refinement's report if the settings ask
+    /// for one.
+    fn solve_foot(&mut self, s: &Settings, contact: &ContactModel, m: &Measurement) -> Result<(Vec<FootSample>, Option<RefinementReport>)> {
+        let f = self.index;
         let n = m.time.len();
-        let mut state = ContactState { points: vec![PointState::default(); self.contact.npoints()] };
-        let mut feet_out = Vec::with_capacity(self.feet.len());
-        for f in 0..self.feet.len() {
-            let mf = &m.feet[f];
-            self.feet[f].reset_state(&self.contact, &mf.poses[0], &mut state)?;
-            self.qps[f].active = [Bound::Free; 6];
-            let first_twist = twist_between(&mf.poses[1], &mf.poses[0], m.time[1] - m.time[0]);
-            let mut prev = mf.poses[0];
-            let mut out = Vec::with_capacity(n);
-            for k in 0..n {
-                let dt = if k == 0 { m.time[1] - m.time[0] } else { m.time[k] - m.time[k - 1] };
-                let guess = if k == 0 {
-                    mf.poses[0]
-                } else {
-                    let d = pose_difference(&mf.poses[k], &mf.poses[k - 1]);
-                    let mut g = pose_step(&prev, &d);
-                    // In stance, the foot's material point under the measured COP starts out
-                    // riding with the belt (tangentially): a foot coming down from swing at
-                    // another speed would saturate every point's friction, where the wrench
-                    // has no derivative along the slip.
-                    let ground = self.contact.ground();
-                    let grf =
-                        GroundReaction::from_wrench(ground, &mf.wrenches[k], self.contact.cop_threshold(), &g.trans);
-                    if grf.normal_force > self.settings.stance_threshold {
-                        let b = prev.inverse().transform_point(&grf.cop);
-                        let target = grf.cop + self.settings.belt_velocity * dt;
-                        let moved = g.transform_point(&b);
-                        g.trans += ground.tangential(&(target - moved));
-                    }
-                    g
-                };
-                let before = if k == 0 { Before::Twist(first_twist) } else { Before::Pose(prev) };
-                let sample = self.solve_sample(f, &guess, &before, dt, &mf.poses[k], &mf.wrenches[k], &state)?;
-                if k + 1 < n {
-                    let eval = &self.evals[f];
-                    self.feet[f].advance_state(&self.contact, &mut state, eval, m.time[k + 1] - m.time[k])?;
+        let mf = &m.feet[f];
+        let mut state = ContactState { points: vec![PointState::default(); contact.npoints()] };
+        self.foot.reset_state(contact, &mf.poses[0], &mut state)?;
+        self.qp.active = [Bound::Free; 6];
+        let first_twist = twist_between(&mf.poses[1], &mf.poses[0], m.time[1] - m.time[0]);
+        let mut prev = mf.poses[0];
+        let mut out = Vec::with_capacity(n);
+        for k in 0..n {
+            let dt = if k == 0 { m.time[1] - m.time[0] } else { m.time[k] - m.time[k - 1] };
+            let guess = if k == 0 {
+                mf.poses[0]
+            } else {
+                let d = pose_difference(&mf.poses[k], &mf.poses[k - 1]);
+                let mut g = pose_step(&prev, &d);
+                // In stance, the foot's material point under the measured COP starts out
+                // riding with the belt (tangentially): a foot coming down from swing at
+                // another speed would saturate every point's friction, where the wrench
+                // has no derivative along the slip.
+                let ground = contact.ground();
+                let grf = GroundReaction::from_wrench(ground, &mf.wrenches[k], contact.cop_threshold(), &g.trans);
+                if grf.normal_force > s.stance_threshold {
+                    let b = prev.inverse().transform_point(&grf.cop);
+                    let target = grf.cop + s.belt_velocity * dt;
+                    let moved = g.transform_point(&b);
+                    g.trans += ground.tangential(&(target - moved));
                 }
-                prev = sample.pose;
-                out.push(sample);
+                g
+            };
+            let before = if k == 0 { Before::Twist(first_twist) } else { Before::Pose(prev) };
+            let sample = self.solve_sample(s, contact, &guess, &before, dt, &mf.poses[k], &mf.wrenches[k], &state)?;
+            if k + 1 < n {
+                self.foot.advance_state(contact, &mut state, &self.eval, m.time[k + 1] - m.time[k])?;
             }
-            feet_out.push(out);
+            prev = sample.pose;
+            out.push(sample);
         }
-        let mut refinement = Vec::new();
-        if let Some(r) = self.settings.refinement {
-            let s = &self.settings;
-            for (f, samples) in feet_out.iter_mut().enumerate() {
-                let p = FootProblem::new(&self.contact, &self.feet[f], m, f, s.stance_threshold, s.position_weight, s.rotation_weight, r);
-                refinement.push(refine_foot(&p, samples, &state)?);
+        let refinement = match s.refinement {
+            Some(r) => {
+                let p = FootProblem::new(contact, &self.foot, m, f, s.stance_threshold, s.position_weight, s.rotation_weight, r);
+                Some(refine_foot(&p, &mut out, &state)?)
             }
-        }
-        Ok(Solution { time: m.time.clone(), feet: feet_out, wall_time: start.elapsed().as_secs_f64(), refinement })
+            None => None,
+        };
+        Ok((out, refinement))
     }
 
-    /// One sample of one foot; leaves the evaluation at the solution in `self.evals[f]`.
+    /// One sample of this foot; leaves the evaluation at the solution in `self.eval`.
     #[allow(clippy::too_many_arguments)]
     fn solve_sample(
         &mut self,
-        f: usize,
+        s: &Settings,
+        contact: &ContactModel,
         guess: &Se3,
         before: &Before,
         dt: f64,
@@ -716,25 +734,24 @@ impl FootTrajectorySolver {
         wrench: &Force,
         state: &ContactState,
     ) -> Result<FootSample> {
-        let s = &self.settings;
-        let ground = *self.contact.ground();
+        let f = self.index;
+        let ground = *contact.ground();
         let n = *ground.normal();
-        let (measured_grf, stance, about) = measured_sample(&self.contact, wrench, measured, s.stance_threshold);
+        let (measured_grf, stance, about) = measured_sample(contact, wrench, measured, s.stance_threshold);
         let target = wrench.at_point(&about).to_vector();
         let (wp, wr) = (s.position_weight, s.rotation_weight);
         let h = Vector6::new(wp, wp, wp, wr, wr, wr);
         // Swing with the measured foot clear of the ground: it is the solution (closed form).
         let clear = !stance
-            && self.feet[f].points().iter().all(|b| ground.height(&(measured.trans + measured.rot * b)) >= s.swing_clearance);
+            && self.foot.points().iter().all(|b| ground.height(&(measured.trans + measured.rot * b)) >= s.swing_clearance);
         let mut x = if clear { *measured } else { *guess };
         let mut status = SampleStatus::IterationLimit;
         let mut iterations = 0;
         let mut qp_calls = 0;
-        let foot = &self.feet[f];
-        let eval = &mut self.evals[f];
-        let trial = &mut self.trials[f];
-        let qp = &mut self.qps[f];
-        let contact = &self.contact;
+        let foot = &self.foot;
+        let eval = &mut self.eval;
+        let trial = &mut self.trial;
+        let qp = &mut self.qp;
         // The wrench only: most evaluations (line-search trials that fail, the bisection, the
         // last iterate) never need the derivatives; `derivatives` adds them where an iteration
         // linearises at `x`.

@@ -19,8 +19,8 @@ use osc_core::spatial::{log3, Se3, Vector3};
 use osc_io::table::Table;
 use osc_io::IoError;
 use osc_opt::{
-    differentiate, opensim_contact, opensim_contact_levelled, opensim_measurement, pose_difference, FootMotion,
-    FootSample, FootTrajectorySolver, OptError, SampleStatus, Settings, Solution,
+    opensim_contact, opensim_contact_levelled, opensim_measurement, pose_difference, FootMotion,
+    FootSample, OptError, SampleStatus, Settings, Solution,
 };
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyList};
@@ -28,7 +28,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 
 /// The keys of the `settings` dict.
-const SETTING_KEYS: [&str; 25] = [
+const SETTING_KEYS: [&str; 26] = [
     "position_weight",
     "rotation_weight",
     "force_tolerance",
@@ -52,6 +52,7 @@ const SETTING_KEYS: [&str; 25] = [
     "qp_solver",
     "refinement",
     "weak_direction_stiffness",
+    "parallel_feet",
     "lowpass_hz",
     "ground_height",
 ];
@@ -170,6 +171,9 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 "differentiation_cutoff" => b = b.differentiation_cutoff(optional_number(py, k, &value)?),
                 "refinement" => b = b.refinement(read_refinement(py, "settings['refinement']", &value)?),
                 "weak_direction_stiffness" => b = b.weak_direction_stiffness(optional_number(py, k, &value)?),
+                "parallel_feet" => {
+                    b = b.parallel_feet(value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected a bool, got {}", type_name(&value))))?)
+                }
                 "qp_solver" => {
                     let name: String = value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected \"dense\" or \"clarabel\"")))?;
                     b = b.qp_solver(match name.as_str() {
@@ -313,16 +317,8 @@ pub fn optimal_foot_trajectories(
                     opensim_contact_levelled(model, opt, ground, &flat)?
                 }
             };
-            let mut solver = FootTrajectorySolver::new(opt.clone(), &contact, feet)?;
-            let solution = solver.solve(&measurement)?;
-            let motions = solution
-                .feet
-                .iter()
-                .map(|foot| {
-                    let poses: Vec<Se3> = foot.iter().map(|s| s.pose).collect();
-                    differentiate(&solution.time, &poses, opt.differentiation_cutoff)
-                })
-                .collect::<Result<Vec<_>, _>>()?;
+            // Each foot on its own thread with `parallel_feet`, as in `track`.
+            let (solution, motions) = osc_control::optimal_feet::optimal_foot_motions(opt, &contact, feet, &measurement)?;
             Ok(Trajectories {
                 bodies: contact.feet().iter().map(|f| f.frame_name.clone()).collect(),
                 solution,
