@@ -1,5 +1,6 @@
 //! Function-coupled joints: the coordinate functions and their derivatives, and a coupled joint
-//! that reduces to a revolute one giving the same dynamics.
+//! that reduces to a revolute one giving the same dynamics, through the general path and the
+//! revolute path the kinematics takes for it.
 
 mod common;
 
@@ -90,36 +91,89 @@ fn leg(kind: JointKind) -> Model {
     b.build().unwrap()
 }
 
+/// A one-coordinate joint about `axis` (the second rotation slot), with the angle given by `f`.
+fn one_rotation(axis: Vector3<f64>, f: CoordinateFunction, child_offset: Se3) -> CoupledJoint {
+    let rotation = TransformAxis { axis, coordinate: Some(0), function: f };
+    CoupledJoint::new(
+        "knee",
+        vec!["knee".into()],
+        [TransformAxis::zero(Vector3::x()), rotation, TransformAxis::zero(Vector3::y())],
+        [TransformAxis::zero(Vector3::x()), TransformAxis::zero(Vector3::y()), TransformAxis::zero(Vector3::z())],
+        child_offset,
+    )
+    .unwrap()
+}
+
+/// A coupled joint with one linear rotation has a revolute joint's dynamics to rounding; the
+/// kinematics' shortcut for `1·q + 0` (OpenSim's ankle, subtalar and MTP joints) gives the
+/// general path's numbers to the bit (the general path forced by writing the function as
+/// `1 · (1·q + 0)`, which the shortcut does not recognise).
 #[test]
 fn coupled_joint_with_one_linear_rotation_equals_a_revolute_joint() {
     let axis = Vector3::new(0.2, -0.3, 0.9).normalize();
+    let identity = CoordinateFunction::Linear { slope: 1.0, intercept: 0.0 };
     let revolute = leg(JointKind::Revolute { axis });
-    let coupled = CoupledJoint::new(
+    let fast = one_rotation(axis, identity.clone(), Se3::identity());
+    let general = one_rotation(axis, CoordinateFunction::Multiplier { scale: 1.0, inner: Box::new(identity) }, Se3::identity());
+    assert_eq!(fast.as_revolute(), Some(axis));
+    assert_eq!(general.as_revolute(), None);
+    let models = [revolute, leg(JointKind::Coupled(Box::new(fast))), leg(JointKind::Coupled(Box::new(general)))];
+    assert_eq!(models[1].dof_names()[6], "knee");
+    let mut data: Vec<Data> = models.iter().map(Data::new).collect();
+    let tip = models[0].frame_id("tip").unwrap();
+    let mut rng = Rng::new(9);
+    for _ in 0..5 {
+        let q = random_configuration(&models[0], &mut rng);
+        let v = rng.vec(7, -1.0, 1.0);
+        let mut terms = Vec::new();
+        for (m, d) in models.iter().zip(data.iter_mut()) {
+            compute_all_terms(m, d, &q, &v).unwrap();
+            let mut j = DMatrix::zeros(6, 7);
+            get_frame_jacobian(m, d, tip, ReferenceFrame::LocalWorldAligned, &mut j).unwrap();
+            let b = get_frame_bias_acceleration(m, d, tip, ReferenceFrame::LocalWorldAligned).unwrap();
+            terms.push([d.mass_matrix.as_slice().to_vec(), d.nle.as_slice().to_vec(), j.as_slice().to_vec(), b.to_vector().as_slice().to_vec()]);
+        }
+        for (k, what) in ["mass matrix", "nonlinear effects", "tip Jacobian", "tip J̇v"].iter().enumerate() {
+            let general = rel_err(&terms[2][k], &terms[0][k]);
+            assert!(general < 1e-13, "{what}: general path against the revolute joint {general:e}");
+            assert_eq!(terms[1][k], terms[2][k], "{what}: the shortcut against the general path");
+        }
+    }
+}
+
+/// The revolute path is taken only where the joint is exactly a revolute one.
+#[test]
+fn only_exact_revolute_coupled_joints_take_the_revolute_path() {
+    let axis = Vector3::new(0.0, 0.0, 1.0);
+    let identity = CoordinateFunction::Linear { slope: 1.0, intercept: 0.0 };
+    assert_eq!(one_rotation(axis, identity.clone(), Se3::identity()).as_revolute(), Some(axis));
+    for (what, f, offset) in [
+        ("slope 2", CoordinateFunction::Linear { slope: 2.0, intercept: 0.0 }, Se3::identity()),
+        ("intercept 0.1", CoordinateFunction::Linear { slope: 1.0, intercept: 0.1 }, Se3::identity()),
+        ("a child offset", identity.clone(), Se3::from_xyz_rpy([0.0, 0.01, 0.0], [0.0, 0.0, 0.0])),
+    ] {
+        assert_eq!(one_rotation(axis, f, offset).as_revolute(), None, "{what}");
+    }
+    let translated = CoupledJoint::new(
         "knee",
         vec!["knee".into()],
-        [TransformAxis::zero(Vector3::x()), TransformAxis::identity(axis, 0), TransformAxis::zero(Vector3::y())],
+        [TransformAxis::identity(axis, 0), TransformAxis::zero(Vector3::x()), TransformAxis::zero(Vector3::y())],
+        [
+            TransformAxis { axis: Vector3::x(), coordinate: Some(0), function: CoordinateFunction::Linear { slope: 0.01, intercept: 0.0 } },
+            TransformAxis::zero(Vector3::y()),
+            TransformAxis::zero(Vector3::z()),
+        ],
+        Se3::identity(),
+    )
+    .unwrap();
+    assert_eq!(translated.as_revolute(), None, "a translation driven by the coordinate");
+    let two = CoupledJoint::new(
+        "hip",
+        vec!["flexion".into(), "adduction".into()],
+        [TransformAxis::identity(axis, 0), TransformAxis::identity(Vector3::x(), 1), TransformAxis::zero(Vector3::y())],
         [TransformAxis::zero(Vector3::x()), TransformAxis::zero(Vector3::y()), TransformAxis::zero(Vector3::z())],
         Se3::identity(),
     )
     .unwrap();
-    let coupled = leg(JointKind::Coupled(Box::new(coupled)));
-    assert_eq!(coupled.dof_names()[6], "knee");
-    let (mut d1, mut d2) = (Data::new(&revolute), Data::new(&coupled));
-    let tip = revolute.frame_id("tip").unwrap();
-    let mut rng = Rng::new(9);
-    let (mut j1, mut j2) = (DMatrix::zeros(6, 7), DMatrix::zeros(6, 7));
-    for _ in 0..5 {
-        let q = random_configuration(&revolute, &mut rng);
-        let v = rng.vec(7, -1.0, 1.0);
-        compute_all_terms(&revolute, &mut d1, &q, &v).unwrap();
-        compute_all_terms(&coupled, &mut d2, &q, &v).unwrap();
-        assert!(rel_err(d2.mass_matrix.as_slice(), d1.mass_matrix.as_slice()) < 1e-13);
-        assert!(rel_err(d2.nle.as_slice(), d1.nle.as_slice()) < 1e-13);
-        get_frame_jacobian(&revolute, &d1, tip, ReferenceFrame::LocalWorldAligned, &mut j1).unwrap();
-        get_frame_jacobian(&coupled, &d2, tip, ReferenceFrame::LocalWorldAligned, &mut j2).unwrap();
-        assert!(rel_err(j2.as_slice(), j1.as_slice()) < 1e-13);
-        let b1 = get_frame_bias_acceleration(&revolute, &d1, tip, ReferenceFrame::LocalWorldAligned).unwrap();
-        let b2 = get_frame_bias_acceleration(&coupled, &d2, tip, ReferenceFrame::LocalWorldAligned).unwrap();
-        assert!(rel_err(b2.to_vector().as_slice(), b1.to_vector().as_slice()) < 1e-13);
-    }
+    assert_eq!(two.as_revolute(), None, "two coordinates");
 }

@@ -76,6 +76,25 @@ fn locking_the_lumbar_gives_the_papers_20_dof_model() {
     assert!(e.to_string().contains("lumbar_extension"), "{e}");
 }
 
+/// gait2392's one-axis joints (ankle, subtalar, MTP: `1·q + 0` about one axis, the child frame
+/// at the joint frame) are plain revolute joints, which the kinematics evaluates by its revolute
+/// path; the pelvis, hips and knees (splines) are not.
+#[test]
+fn gait2392s_one_axis_joints_are_revolute() {
+    let Some(dir) = data_dir() else { return };
+    let osim = load_osim(dir.join("subject01_simbody.osim"), &[]).unwrap();
+    let m = &osim.model;
+    let mut revolute: Vec<&str> = m
+        .joints()
+        .iter()
+        .zip(m.joint_names())
+        .filter(|(j, _)| matches!(&j.kind, JointKind::Coupled(c) if c.as_revolute().is_some()))
+        .map(|(_, n)| n.as_str())
+        .collect();
+    revolute.sort_unstable();
+    assert_eq!(revolute, ["ankle_l", "ankle_r", "mtp_l", "mtp_r", "subtalar_l", "subtalar_r"]);
+}
+
 #[test]
 fn knee_translation_follows_opensims_splines() {
     let Some(dir) = data_dir() else { return };

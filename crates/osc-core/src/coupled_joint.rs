@@ -130,6 +130,26 @@ impl CoupledJoint {
         self.coordinates.len()
     }
 
+    /// The axis (unit, in the joint frame) when the joint is a plain revolute joint: one
+    /// coordinate, driving one rotation axis as `1·q + 0`, the other axes held at exactly zero
+    /// and the child frame at the joint frame (OpenSim's ankle, subtalar and MTP joints). Its
+    /// transform is then `R(a, q)` and its subspace the constant `[0; a]`, which the kinematics
+    /// evaluates by the revolute path instead of the functions and their derivatives.
+    pub fn as_revolute(&self) -> Option<Vector3<f64>> {
+        let held_at_zero = |a: &TransformAxis| matches!(a.function, CoordinateFunction::Constant(c) if c == 0.0) || a.coordinate.is_none() && a.function.eval(0.0).f == 0.0;
+        let identity = |a: &TransformAxis| {
+            a.coordinate == Some(0) && matches!(a.function, CoordinateFunction::Linear { slope, intercept } if slope == 1.0 && intercept == 0.0)
+        };
+        if self.coordinates.len() != 1 || self.child_offset != Se3::identity() || !self.translations.iter().all(held_at_zero) {
+            return None;
+        }
+        let driven: Vec<&TransformAxis> = self.rotations.iter().filter(|a| !held_at_zero(a)).collect();
+        match driven.as_slice() {
+            [a] if identity(a) => Some(a.axis),
+            _ => None,
+        }
+    }
+
     /// Rotation factors and angles: `(R₁, R₂, R₃, θ values)`.
     #[inline]
     fn rotation_parts(&self, q: &[f64]) -> ([nalgebra::Matrix3<f64>; 3], [FunctionValue; 3]) {

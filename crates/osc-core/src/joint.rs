@@ -63,7 +63,10 @@ impl JointKind {
 
     /// True when `S` does not depend on `q` (then `Ṡ q̇ = 0` and `S` is written once, by `Data::new`).
     pub fn has_constant_subspace(&self) -> bool {
-        !matches!(self, JointKind::Coupled(_))
+        match self {
+            JointKind::Coupled(c) => c.as_revolute().is_some(),
+            _ => true,
+        }
     }
 
     /// The joint transform `X_J(q)`: the child body frame in the joint frame.
@@ -90,7 +93,12 @@ impl JointKind {
                     *col = Motion::from_slice(&e);
                 }
             }
-            JointKind::Fixed | JointKind::Coupled(_) => {}
+            JointKind::Coupled(c) => {
+                if let Some(axis) = c.as_revolute() {
+                    s[0] = Motion::new(Vector3::zeros(), axis);
+                }
+            }
+            JointKind::Fixed => {}
         }
     }
 
@@ -210,6 +218,10 @@ pub(crate) enum JointPath {
     /// Revolute about the x (0), y (1) or z (2) axis of the joint frame.
     RevoluteAligned(usize),
     Revolute(Vector3<f64>),
+    /// A coupled joint that is a plain revolute one ([`CoupledJoint::as_revolute`]): the general
+    /// path's operations less those on exact zeros and ones (the functions' values, the identity
+    /// rotations and offsets, the zero translation and `Ṡ q̇`), so the same numbers to the bit.
+    CoupledRevolute(Vector3<f64>),
     Prismatic(Vector3<f64>),
     FreeFlyer,
     /// No dof (the universe).
@@ -221,14 +233,18 @@ pub(crate) enum JointPath {
 impl JointPath {
     pub(crate) fn of(kind: &JointKind) -> Self {
         match kind {
-            JointKind::Revolute { axis } => match (0..3).find(|&k| axis[k] == 1.0) {
-                Some(k) => JointPath::RevoluteAligned(k),
-                None => JointPath::Revolute(*axis),
-            },
+            JointKind::Revolute { axis } => Self::revolute(axis),
             JointKind::Prismatic { axis } => JointPath::Prismatic(*axis),
             JointKind::FreeFlyer => JointPath::FreeFlyer,
             JointKind::Fixed => JointPath::Fixed,
-            JointKind::Coupled(_) => JointPath::General,
+            JointKind::Coupled(c) => c.as_revolute().map_or(JointPath::General, JointPath::CoupledRevolute),
+        }
+    }
+
+    fn revolute(axis: &Vector3<f64>) -> Self {
+        match (0..3).find(|&k| axis[k] == 1.0) {
+            Some(k) => JointPath::RevoluteAligned(k),
+            None => JointPath::Revolute(*axis),
         }
     }
 }

@@ -69,6 +69,12 @@ pub(crate) fn update_placements(model: &Model, data: &mut Data, q: &[f64]) {
                 rot *= axis_rotation(&axis, q[j.idx_q]);
                 data.o_s[iv] = Motion::new(trans.cross(&w), w);
             }
+            JointPath::CoupledRevolute(axis) => {
+                // As the general path: the rotation first, the axis then seen through it.
+                rot *= axis_rotation(&axis, q[j.idx_q]);
+                let w = rot * axis;
+                data.o_s[iv] = Motion::new(trans.cross(&w), w);
+            }
             JointPath::Prismatic(axis) => {
                 let d = rot * axis;
                 trans += d * q[j.idx_q];
@@ -118,7 +124,7 @@ pub(crate) fn update_velocities(model: &Model, data: &mut Data, v: &[f64]) {
         }
         let o_v = data.o_v[p] + v_j;
         let mut a_bias = data.o_a_bias[p] + o_v.cross(&v_j);
-        if model.has_variable_subspace && !j.kind.has_constant_subspace() {
+        if model.has_variable_subspace && model.paths[i] == JointPath::General {
             // The terms of the placements' pass at the same q.
             let c = j.kind.subspace_rate_of(&data.coupled_terms[i], &v[j.idx_v..j.idx_v + j.nv]);
             data.c_local[i] = c;
