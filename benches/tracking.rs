@@ -6,8 +6,9 @@
 //!   same step every iteration;
 //! - `track_subject01_right_stride`: the whole `track` of the right stride 0.618–1.852 s (with
 //!   0.1 s settling): filtering, measured feet, optimal foot trajectories, simulation, inverse
-//!   dynamics and metrics, each foot's optimal trajectory on its own thread (`parallel_feet`);
-//! - `track_subject01_right_stride_one_thread`: the same on one thread (`parallel_feet` off),
+//!   dynamics and metrics, the work split over two threads (`parallel`: the feet, the measured
+//!   feet's kinematics, the ID beside the simulation);
+//! - `track_subject01_right_stride_one_thread`: the same on one thread (`parallel` off),
 //!   the same results;
 //! - `track_subject01_right_stride_accurate`: the same with `accurate_settings()` of
 //!   `tests/track_support` (weak directions held at 1e5 N/m, refined optimal feet with Simbody's
@@ -45,7 +46,7 @@ fn tracking(c: &mut Criterion) {
     group.bench_function("track_subject01_right_stride", |b| {
         b.iter(|| track(&trial.osim, black_box(&trial.motion), &trial.loads, &settings, Some(STRIDE)).unwrap())
     });
-    let one_thread = track_support::settings().parallel_feet(false).build().unwrap();
+    let one_thread = track_support::settings().parallel(false).build().unwrap();
     group.bench_function("track_subject01_right_stride_one_thread", |b| {
         b.iter(|| track(&trial.osim, black_box(&trial.motion), &trial.loads, &one_thread, Some(STRIDE)).unwrap())
     });

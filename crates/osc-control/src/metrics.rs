@@ -332,7 +332,7 @@ pub fn compute_metrics(r: &TrackingResult, law: &ContactLaw, settings: &TrackSet
     out.insert(
         "settings".into(),
         json!({"contact_law": o.law.name(), "spring_zero_update": spring_zero, "optimal_feet_refinement": refinement,
-               "weak_direction_stiffness": o.weak_direction_stiffness, "parallel_feet": o.parallel_feet, "sample_rate_hz": o.sample_rate, "substeps": settings.substeps,
+               "weak_direction_stiffness": o.weak_direction_stiffness, "parallel": o.parallel, "sample_rate_hz": o.sample_rate, "substeps": settings.substeps,
                "dt_s": settings.dt(), "belt_velocity_m_s": [b.x, b.y, b.z], "belt_velocity_estimated": settings.estimate_belt,
                "sole_depth_m": o.sole_depth, "level_soles": settings.level_soles,
                "sole_pairs": o.sole_pairs.iter()

@@ -112,7 +112,13 @@ pub fn track(
         foot.reset_state(&sim.contact, &measurement.feet[f].poses[0], &mut sim.contact_state)?;
     }
     let initial_feet: Vec<Se3> = measurement.feet.iter().map(|f| f.poses[0]).collect();
-    let grf_reference = reference_grf(&sim.contact, &rigid_feet, &reference, &initial_feet)?;
+    // Beside the simulation, on a second thread with `parallel`: the reference's GRF and
+    // the inverse dynamics of the same data, which the metrics compare with.
+    let side_contact = sim.contact.clone();
+    let side = || -> Result<_, ControlError> {
+        let grf = reference_grf(&side_contact, &rigid_feet, &reference, &initial_feet)?;
+        Ok((grf, inverse_dynamics_of(osim, &coordinates, Some(loads), Some((a0, a1)))?))
+    };
     let bodies = body_list(model);
     let mut rec = Recorder::new(nfeet, n);
     let mut regularised_steps = 0;
@@ -121,44 +127,57 @@ pub fn track(
     let time_of = |k: usize, sub: usize| reference.t0 + (k as f64 + sub as f64 / substeps as f64) * reference.h;
     let dt = sim.settings.dt;
     let mut starts: Vec<StepStart> = (0..=sim.settings.max_halvings).map(|_| StepStart::new(&sim, &q, &v)).collect();
-    let mut lp = TrackLoop {
-        model,
-        data: &mut data,
-        sim: &mut sim,
-        reference: &reference,
-        targets,
-        expected: vec![Force::zero(); nfeet],
-        q_ref,
-        v_ref,
-        a_ref,
-        rec: &mut rec,
-        record_applied_at: None,
-    };
-    lp.observe_at(time_of(0, 0), &q, &v)?;
-    for k in 0..n {
-        for sub in 0..substeps {
-            // The state at `time`, observed (by the previous step, or above).
-            let time = time_of(k, sub);
-            if lp.sim.controller.task().min_pivot < 1e-6 {
-                regularised_steps += 1;
+    let simulate = || -> Result<(), ControlError> {
+        let mut lp = TrackLoop {
+            model,
+            data: &mut data,
+            sim: &mut sim,
+            reference: &reference,
+            targets,
+            expected: vec![Force::zero(); nfeet],
+            q_ref,
+            v_ref,
+            a_ref,
+            rec: &mut rec,
+            record_applied_at: None,
+        };
+        lp.observe_at(time_of(0, 0), &q, &v)?;
+        for k in 0..n {
+            for sub in 0..substeps {
+                // The state at `time`, observed (by the previous step, or above).
+                let time = time_of(k, sub);
+                if lp.sim.controller.task().min_pivot < 1e-6 {
+                    regularised_steps += 1;
+                }
+                if sub == 0 {
+                    lp.rec.record(model, lp.data, lp.sim, &bodies, (&q, &v), &lp.q_ref)?;
+                }
+                if k + 1 == n {
+                    break;
+                }
+                lp.record_applied_at = (sub == 0).then_some(time);
+                halved_steps += checked_step(&mut lp, &mut starts, 0, (time, time_of(k, sub + 1)), dt, &mut q, &mut v)?;
             }
-            if sub == 0 {
-                lp.rec.record(model, lp.data, lp.sim, &bodies, (&q, &v), &lp.q_ref)?;
-            }
-            if k + 1 == n {
-                break;
-            }
-            lp.record_applied_at = (sub == 0).then_some(time);
-            halved_steps += checked_step(&mut lp, &mut starts, 0, (time, time_of(k, sub + 1)), dt, &mut q, &mut v)?;
         }
-    }
-    drop(lp);
-    rec.last_residuals(model, &data);
+        drop(lp);
+        rec.last_residuals(model, &data);
+        Ok(())
+    };
+    let (simulated, side) = std::thread::scope(|scope| {
+        let helper = opt.parallel.then(|| scope.spawn(&side));
+        let simulated = simulate();
+        let side = match helper {
+            Some(h) => h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+            None => side(),
+        };
+        (simulated, side)
+    });
+    simulated?;
+    let (grf_reference, id) = side?;
     wall.simulate = t.elapsed().as_secs_f64();
 
-    // Inverse dynamics of the same data, then the metrics.
+    // The metrics.
     let t = Instant::now();
-    let id = inverse_dynamics_of(osim, &coordinates, Some(loads), Some((a0, a1)))?;
     let feet = (0..nfeet)
         .map(|f| FootSeries {
             body: sim.contact.feet()[f].frame_name.clone(),
@@ -209,9 +228,9 @@ pub fn track(
 
 /// The feet's reference motions: each foot's optimal poses differentiated smoothly (weighted
 /// towards the loaded samples and freed near the stance/swing switches, as the settings say),
-/// each foot on its own thread with `parallel_feet`.
+/// each foot on its own thread with `parallel`.
 fn reference_motions(solution: &Solution, settings: &TrackSettings, opt: &osc_opt::Settings, body_weight: f64) -> Result<Vec<Vec<FootMotion>>, ControlError> {
-    let motions = osc_opt::map_feet(opt.parallel_feet, &solution.feet, |foot| {
+    let motions = osc_opt::map_in_parallel(opt.parallel, &solution.feet, |foot| {
         let poses: Vec<_> = foot.iter().map(|s| s.pose).collect();
         let (window, eps) = settings.reference_transition;
         if settings.reference_load_weight == 0.0 && (window == 0.0 || eps == 1.0) {

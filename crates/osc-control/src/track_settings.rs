@@ -250,10 +250,11 @@ impl TrackSettingsBuilder {
         self.opt = self.opt.weak_direction_stiffness(stiffness);
         self
     }
-    /// Solve and differentiate each foot's optimal trajectory on its own thread
-    /// ([`osc_opt::Settings::parallel_feet`]; the same results, default on).
-    pub fn parallel_feet(mut self, on: bool) -> Self {
-        self.opt = self.opt.parallel_feet(on);
+    /// Use a second thread where the work splits ([`osc_opt::Settings::parallel`]: the feet's
+    /// optimal trajectories, the measured feet's kinematics, the inverse dynamics beside the
+    /// simulation; the same results, default on).
+    pub fn parallel(mut self, on: bool) -> Self {
+        self.opt = self.opt.parallel(on);
         self
     }
     /// Read the belt velocity from the measured feet ([`TrackSettings::estimate_belt`]).

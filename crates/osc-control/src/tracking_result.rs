@@ -46,10 +46,17 @@ pub struct FootSeries {
 /// Wall time of each stage \[s\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WallTime {
+    /// The measured coordinates' filter and splines.
     pub filter: f64,
+    /// The ground, the contact model and the measured feet.
     pub measured_feet: f64,
+    /// The optimal foot trajectories and the feet's references (a thread per foot with
+    /// `parallel`).
     pub optimal_feet: f64,
+    /// The simulation, and beside it (on a second thread with `parallel`) the reference's
+    /// GRF and the inverse dynamics the metrics compare with.
     pub simulate: f64,
+    /// Assembling the result.
     pub metrics: f64,
     pub total: f64,
 }

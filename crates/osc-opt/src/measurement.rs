@@ -4,6 +4,7 @@
 //! sample rate.
 
 use crate::error::{OptError, Result};
+use crate::parallel::map_in_parallel;
 use crate::settings::Settings;
 use crate::solver::{MeasuredFoot, Measurement};
 use osc_contact::{ContactModel, FootId, FootSpec, Ground, PointSpec, RigidFoot, SoleLayout};
@@ -197,15 +198,27 @@ pub fn measurement_of(
             .collect();
         out.push(MeasuredFoot { poses: Vec::with_capacity(n), wrenches });
     }
-    let mut data = Data::new(model);
-    let mut q = vec![0.0; model.nq()];
-    for &t in &time {
-        for (k, s) in coordinates.iter().enumerate() {
-            q[k] = s.eval(t, 0);
+    // The feet by forward kinematics, sample by sample: the samples in two halves, on two
+    // threads with `settings.parallel` (each sample on its own, so the same poses either way).
+    let halves = if settings.parallel { 2 } else { 1 };
+    let parts = map_in_parallel(settings.parallel, time.chunks(n.div_ceil(halves)), |times| -> Result<Vec<Vec<Se3>>> {
+        let mut data = Data::new(model);
+        let mut q = vec![0.0; model.nq()];
+        let mut poses = vec![Vec::with_capacity(times.len()); frames.len()];
+        for &t in times {
+            for (k, s) in coordinates.iter().enumerate() {
+                q[k] = s.eval(t, 0);
+            }
+            forward_kinematics(model, &mut data, &q).map_err(|e| bad(e.to_string()))?;
+            for (foot, &frame) in poses.iter_mut().zip(&frames) {
+                foot.push(get_frame_placement(model, &data, frame).map_err(|e| bad(e.to_string()))?);
+            }
         }
-        forward_kinematics(model, &mut data, &q).map_err(|e| bad(e.to_string()))?;
-        for (f, &frame) in frames.iter().enumerate() {
-            out[f].poses.push(get_frame_placement(model, &data, frame).map_err(|e| bad(e.to_string()))?);
+        Ok(poses)
+    })?;
+    for part in parts {
+        for (foot, poses) in out.iter_mut().zip(part) {
+            foot.poses.extend(poses);
         }
     }
     Ok(Measurement { time, feet: out })

@@ -79,10 +79,13 @@ pub struct Settings {
     /// further from the measured GRF (the refinement takes most of it back): BENCHMARKS.md,
     /// "Weak directions". `None` (default): every direction follows the wrench.
     pub weak_direction_stiffness: Option<f64>,
-    /// Solve (and refine, and differentiate) each foot on its own thread. The feet are
-    /// independent, so the results are identical either way; off, everything runs on the
-    /// caller's thread (for callers that already run one track per core). Default on.
-    pub parallel_feet: bool,
+    /// Use a second thread where the work splits into independent parts: each foot's optimal
+    /// trajectory (solve, refinement, differentiation) on its own thread, the measured feet's
+    /// kinematics in two halves of the samples, and in the tracker the inverse dynamics beside
+    /// the simulation. The parts do not depend on each other, so the results are identical
+    /// either way; off, everything runs on the caller's thread (for callers that already run
+    /// one job per core). Default on.
+    pub parallel: bool,
 }
 
 /// How the solver solves each SQP iteration's QP (the same QP either way).
@@ -176,7 +179,7 @@ impl SettingsBuilder {
                 qp_solver: QpSolver::Dense,
                 refinement: None,
                 weak_direction_stiffness: None,
-                parallel_feet: true,
+                parallel: true,
             },
             clearance: None,
         }
@@ -261,9 +264,9 @@ impl SettingsBuilder {
         self.s.weak_direction_stiffness = stiffness;
         self
     }
-    /// [`Settings::parallel_feet`].
-    pub fn parallel_feet(mut self, on: bool) -> Self {
-        self.s.parallel_feet = on;
+    /// [`Settings::parallel`].
+    pub fn parallel(mut self, on: bool) -> Self {
+        self.s.parallel = on;
         self
     }
 

@@ -537,7 +537,7 @@ pub struct FootTrajectorySolver {
 
 /// One foot's part of the solver: its rigid foot, its QPs and its evaluations. A foot's samples
 /// read only its own measurement and contact points, so the feet are solved independently (on
-/// their own threads with [`Settings::parallel_feet`]).
+/// their own threads with [`Settings::parallel`]).
 struct FootWorker {
     /// The foot's index in the contact model.
     index: usize,
@@ -656,13 +656,13 @@ impl FootTrajectorySolver {
 
     /// Solves every sample of `m` in sequence, each foot with warm starts and its contact state
     /// carried forward (reset at the first sample's measured pose), then refines each foot where
-    /// the settings ask. With [`Settings::parallel_feet`] each foot runs on its own thread; the
+    /// the settings ask. With [`Settings::parallel`] each foot runs on its own thread; the
     /// results are the same either way.
     pub fn solve(&mut self, m: &Measurement) -> Result<Solution> {
         self.check(m)?;
         let start = Instant::now();
         let (settings, contact) = (&self.settings, &self.contact);
-        let solved = crate::per_foot::map_feet(settings.parallel_feet, &mut self.feet, |w| w.solve_foot(settings, contact, m))?;
+        let solved = crate::parallel::map_in_parallel(settings.parallel, &mut self.feet, |w| w.solve_foot(settings, contact, m))?;
         let (feet, refinement) = solved.into_iter().unzip::<_, _, Vec<_>, Vec<_>>();
         let refinement = refinement.into_iter().flatten().collect();
         Ok(Solution { time: m.time.clone(), feet, wall_time: start.elapsed().as_secs_f64(), refinement })

@@ -52,7 +52,7 @@ const SETTING_KEYS: [&str; 26] = [
     "qp_solver",
     "refinement",
     "weak_direction_stiffness",
-    "parallel_feet",
+    "parallel",
     "lowpass_hz",
     "ground_height",
 ];
@@ -171,8 +171,8 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 "differentiation_cutoff" => b = b.differentiation_cutoff(optional_number(py, k, &value)?),
                 "refinement" => b = b.refinement(read_refinement(py, "settings['refinement']", &value)?),
                 "weak_direction_stiffness" => b = b.weak_direction_stiffness(optional_number(py, k, &value)?),
-                "parallel_feet" => {
-                    b = b.parallel_feet(value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected a bool, got {}", type_name(&value))))?)
+                "parallel" => {
+                    b = b.parallel(value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected a bool, got {}", type_name(&value))))?)
                 }
                 "qp_solver" => {
                     let name: String = value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected \"dense\" or \"clarabel\"")))?;
@@ -317,7 +317,7 @@ pub fn optimal_foot_trajectories(
                     opensim_contact_levelled(model, opt, ground, &flat)?
                 }
             };
-            // Each foot on its own thread with `parallel_feet`, as in `track`.
+            // Each foot on its own thread with `parallel`, as in `track`.
             let (solution, motions) = osc_control::optimal_feet::optimal_foot_motions(opt, &contact, feet, &measurement)?;
             Ok(Trajectories {
                 bodies: contact.feet().iter().map(|f| f.frame_name.clone()).collect(),

@@ -62,7 +62,7 @@ const SETTING_KEYS: [&str; 29] = [
     "distal_joint_kp",
     "refinement",
     "weak_direction_stiffness",
-    "parallel_feet",
+    "parallel",
     "preset",
 ];
 
@@ -196,7 +196,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             "distal_joint_kp" => b.distal_joint_kp(if value.is_none() { None } else { Some(num(&value)?) }),
             "refinement" => b.refinement(read_refinement(py, "settings['refinement']", &value)?),
             "weak_direction_stiffness" => b.weak_direction_stiffness(if value.is_none() { None } else { Some(num(&value)?) }),
-            "parallel_feet" => b.parallel_feet(value.extract().map_err(|_| input_error(py, format!("settings['parallel_feet']: expected a bool, got {}", type_name(&value))))?),
+            "parallel" => b.parallel(value.extract().map_err(|_| input_error(py, format!("settings['parallel']: expected a bool, got {}", type_name(&value))))?),
             "preset" => b,
             other => {
                 return Err(input_error(py, format!("settings: unknown key '{other}' (known: {})", SETTING_KEYS.join(", "))));

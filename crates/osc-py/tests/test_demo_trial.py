@@ -158,17 +158,18 @@ def test_halved_steps_are_counted_and_can_be_turned_off(trial: osc.DemoTrial) ->
             osc.track(trial.model, trial.motion, trial.external_loads, settings={**trial.settings, key: value}, time_range=calm)
 
 
-def test_the_feet_on_their_own_threads_give_the_sequential_track(trial: osc.DemoTrial) -> None:
-    """settings['parallel_feet'] (default True) solves each foot on its own thread: the motion,
-    torques and optimal feet are those of the sequential solve, bit for bit; a non-bool is an
-    InputError naming the key."""
+def test_two_threads_give_the_sequential_track(trial: osc.DemoTrial) -> None:
+    """settings['parallel'] (default True) splits the work over two threads (the feet, the
+    measured feet's kinematics, the inverse dynamics beside the simulation): the motion and
+    torques are those of the sequential run, bit for bit; a non-bool is an InputError naming
+    the key."""
     on = osc.track(trial.model, trial.motion, trial.external_loads, settings=trial.settings, time_range=trial.time_range)
-    off = osc.track(trial.model, trial.motion, trial.external_loads, settings={**trial.settings, "parallel_feet": False},
+    off = osc.track(trial.model, trial.motion, trial.external_loads, settings={**trial.settings, "parallel": False},
                     time_range=trial.time_range)
-    assert (on.metrics["settings"]["parallel_feet"], off.metrics["settings"]["parallel_feet"]) == (True, False)
+    assert (on.metrics["settings"]["parallel"], off.metrics["settings"]["parallel"]) == (True, False)
     np.testing.assert_array_equal(on.q, off.q)
     np.testing.assert_array_equal(on.tau, off.tau)
     assert on.metrics["grf_force_rms_percent_bw"] == off.metrics["grf_force_rms_percent_bw"]
-    with pytest.raises(osc.InputError, match=r"settings\['parallel_feet'\]: expected a bool, got int"):
-        osc.track(trial.model, trial.motion, trial.external_loads, settings={**trial.settings, "parallel_feet": 1},
+    with pytest.raises(osc.InputError, match=r"settings\['parallel'\]: expected a bool, got int"):
+        osc.track(trial.model, trial.motion, trial.external_loads, settings={**trial.settings, "parallel": 1},
                   time_range=trial.time_range)

@@ -535,7 +535,7 @@ def track(
       ``metrics["halved_steps"]`` counts them) and ``linearisation_tolerance`` (that mismatch,
       relative to the force; default 0.25); ``refinement`` (the optimal feet's stance-wide refinement, as
       ``optimal_foot_trajectories``'), ``weak_direction_stiffness`` (experimental, as
-      ``optimal_foot_trajectories``'), ``parallel_feet`` (as ``optimal_foot_trajectories``').
+      ``optimal_foot_trajectories``'), ``parallel`` (as ``optimal_foot_trajectories``').
 
     Raises ``InputError`` for inputs that do not fit (naming the key), ``NumericalError`` when the
     simulation diverges (with the time and cause).
@@ -916,9 +916,11 @@ def optimal_foot_trajectories(
     (two loaded points: the pitch about their line); nearer the measured feet, further from the
     GRF, best with ``refinement``: BENCHMARKS.md, "Weak directions"],
     ``qp_solver`` ["dense": exact dense steps, Clarabel where they do not settle; "clarabel":
-    every QP by Clarabel, the same solution ~20× slower], ``parallel_feet`` [True: each foot
-    solved, refined and differentiated on its own thread, the same results; False for callers
-    that already run one job per core], ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
+    every QP by Clarabel, the same solution ~20× slower], ``parallel`` [True: a second
+    thread where the work splits (each foot solved, refined and differentiated on its own
+    thread; the measured feet's kinematics in two halves; in ``track``, the inverse dynamics
+    beside the simulation), the same results; False for callers that already run one job per
+    core], ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
     ``level_soles_at`` [None, or the times (right, left) of a foot-flat sample at which each
     sole is levelled with the ground]. Raises ``InputError`` for an unknown key, a value of the
     wrong type or out of range, inputs that do not fit (no force on a foot body, a time range

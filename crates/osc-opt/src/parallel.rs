@@ -1,6 +1,7 @@
-//! One job per foot, each on its own thread where asked. A measurement's feet are independent
-//! (a foot's samples read only its own measurement and contact points), so a machine with two
-//! cores solves a stride's two feet in about the time of one.
+//! Independent jobs, each on its own thread where asked ([`crate::Settings::parallel`]): a
+//! measurement's feet (a foot's samples read only its own measurement and contact points), or
+//! the halves of a sample range, so that a machine with two cores does two in about the time of
+//! one.
 
 use std::thread;
 
@@ -8,7 +9,7 @@ use std::thread;
 /// `parallel` and there is more than one item, else in sequence on the caller's thread. The
 /// results do not depend on `parallel`. The first error in item order is returned, as the
 /// sequential loop would return it; a job's panic is resumed on the caller's thread.
-pub fn map_feet<T, R, E>(parallel: bool, items: impl IntoIterator<Item = T>, job: impl Fn(T) -> Result<R, E> + Sync) -> Result<Vec<R>, E>
+pub fn map_in_parallel<T, R, E>(parallel: bool, items: impl IntoIterator<Item = T>, job: impl Fn(T) -> Result<R, E> + Sync) -> Result<Vec<R>, E>
 where
     T: Send,
     R: Send,
@@ -29,12 +30,12 @@ where
 
 #[cfg(test)]
 mod tests {
-    use super::map_feet;
+    use super::map_in_parallel;
 
     #[test]
     fn results_keep_the_item_order_on_threads_and_in_sequence() {
         for parallel in [false, true] {
-            let out: Result<Vec<usize>, ()> = map_feet(parallel, [3usize, 1, 2], |x| Ok(10 * x));
+            let out: Result<Vec<usize>, ()> = map_in_parallel(parallel, [3usize, 1, 2], |x| Ok(10 * x));
             assert_eq!(out, Ok(vec![30, 10, 20]), "parallel = {parallel}");
         }
     }
@@ -43,7 +44,7 @@ mod tests {
     fn the_first_error_in_item_order_is_returned() {
         for parallel in [false, true] {
             let out: Result<Vec<usize>, String> =
-                map_feet(parallel, [0usize, 1, 2], |x| if x == 0 { Ok(x) } else { Err(format!("foot {x}")) });
+                map_in_parallel(parallel, [0usize, 1, 2], |x| if x == 0 { Ok(x) } else { Err(format!("foot {x}")) });
             assert_eq!(out, Err("foot 1".to_string()), "parallel = {parallel}");
         }
     }
@@ -51,7 +52,7 @@ mod tests {
     #[test]
     fn jobs_may_mutate_their_own_item() {
         let mut feet = vec![vec![1.0], vec![2.0]];
-        let lens: Result<Vec<usize>, ()> = map_feet(true, feet.iter_mut(), |v| {
+        let lens: Result<Vec<usize>, ()> = map_in_parallel(true, feet.iter_mut(), |v| {
             v.push(0.5);
             Ok(v.len())
         });
@@ -62,7 +63,7 @@ mod tests {
     #[test]
     fn a_panicking_job_panics_the_caller() {
         let caught = std::panic::catch_unwind(|| {
-            let _: Result<Vec<()>, ()> = map_feet(true, [0, 1], |x| if x == 1 { panic!("foot {x}") } else { Ok(()) });
+            let _: Result<Vec<()>, ()> = map_in_parallel(true, [0, 1], |x| if x == 1 { panic!("foot {x}") } else { Ok(()) });
         });
         assert!(caught.is_err());
     }
