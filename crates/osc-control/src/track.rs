@@ -164,7 +164,8 @@ pub fn track(
         Ok(())
     };
     let (simulated, side) = std::thread::scope(|scope| {
-        let helper = opt.parallel.then(|| scope.spawn(&side));
+        // Where the system gives no thread, the side job runs after the simulation.
+        let helper = opt.parallel.then(|| std::thread::Builder::new().spawn_scoped(scope, &side).ok()).flatten();
         let simulated = simulate();
         let side = match helper {
             Some(h) => h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)),

@@ -1,13 +1,17 @@
-//! Independent jobs, each on its own thread where asked ([`crate::Settings::parallel`]): a
-//! measurement's feet (a foot's samples read only its own measurement and contact points), or
-//! the halves of a sample range, so that a machine with two cores does two in about the time of
-//! one.
+//! Independent jobs shared by the caller's thread and one helper where asked
+//! ([`crate::Settings::parallel`]): a measurement's feet (a foot's samples read only its own
+//! measurement and contact points), or the halves of a sample range, so that a machine with two
+//! cores does two in about the time of one.
 
+use std::panic::resume_unwind;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, PoisonError};
 use std::thread;
 
-/// `job` applied to every item, results in item order: on one scoped thread per item when
-/// `parallel` and there is more than one item, else in sequence on the caller's thread. The
-/// results do not depend on `parallel`. The first error in item order is returned, as the
+/// `job` applied to every item, results in item order. With `parallel` and more than one item,
+/// the caller and one helper thread (the machines this runs on have two cores) take the items
+/// in turn; else, or where the system gives no thread, the caller takes them all. The results
+/// do not depend on which thread ran a job. The first error in item order is returned, as the
 /// sequential loop would return it; a job's panic is resumed on the caller's thread.
 pub fn map_in_parallel<T, R, E>(parallel: bool, items: impl IntoIterator<Item = T>, job: impl Fn(T) -> Result<R, E> + Sync) -> Result<Vec<R>, E>
 where
@@ -19,13 +23,32 @@ where
     if !parallel || items.len() < 2 {
         return items.into_iter().map(job).collect();
     }
-    let job = &job;
+    let n = items.len();
+    let slots: Vec<Mutex<Option<T>>> = items.into_iter().map(|t| Mutex::new(Some(t))).collect();
+    let results: Vec<Mutex<Option<Result<R, E>>>> = (0..n).map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    let work = || loop {
+        let k = next.fetch_add(1, Ordering::Relaxed);
+        let Some(slot) = slots.get(k) else { break };
+        // A slot is taken once (`next` hands each index out once); a poisoned lock only means
+        // another job panicked, which is resumed below.
+        if let Some(item) = slot.lock().unwrap_or_else(PoisonError::into_inner).take() {
+            let r = job(item);
+            *results[k].lock().unwrap_or_else(PoisonError::into_inner) = Some(r);
+        }
+    };
     thread::scope(|scope| {
-        let handles: Vec<_> = items.into_iter().map(|item| scope.spawn(move || job(item))).collect();
-        // Joined in order, every one of them, before any result is looked at.
-        let joined: Vec<_> = handles.into_iter().map(|h| h.join()).collect();
-        joined.into_iter().map(|r| r.unwrap_or_else(|panic| std::panic::resume_unwind(panic))).collect()
-    })
+        let helper = thread::Builder::new().spawn_scoped(scope, &work).ok();
+        work();
+        if let Some(Err(panic)) = helper.map(|h| h.join()) {
+            resume_unwind(panic);
+        }
+    });
+    // Every index was handed out and its job returned (a panic would have been resumed above).
+    results
+        .into_iter()
+        .map(|r| r.into_inner().unwrap_or_else(PoisonError::into_inner).expect("each job ran to its end"))
+        .collect()
 }
 
 #[cfg(test)]
@@ -38,6 +61,12 @@ mod tests {
             let out: Result<Vec<usize>, ()> = map_in_parallel(parallel, [3usize, 1, 2], |x| Ok(10 * x));
             assert_eq!(out, Ok(vec![30, 10, 20]), "parallel = {parallel}");
         }
+    }
+
+    #[test]
+    fn more_items_than_threads_all_run_once_in_order() {
+        let out: Result<Vec<usize>, ()> = map_in_parallel(true, 0..57usize, |x| Ok(x * x));
+        assert_eq!(out, Ok((0..57).map(|x| x * x).collect()));
     }
 
     #[test]
