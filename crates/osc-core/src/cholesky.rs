@@ -58,7 +58,9 @@ pub fn factorize_mass_matrix(model: &Model, data: &mut Data) -> Result<()> {
             // Row i (stored before row k) covers the ancestors of k after i: row k's tail.
             let (before, from_k) = f.l.split_at_mut(s);
             let row_i = &mut before[start[i]..start[i + 1]];
-            for (x, y) in row_i.iter_mut().zip(&from_k[t + 1 - s..e - s]) {
+            // As long as row i (the same ancestors), which lets the loop run unchecked.
+            let tail = &from_k[t + 1 - s..e - s][..row_i.len()];
+            for (x, y) in row_i.iter_mut().zip(tail) {
                 *x -= a * y;
             }
             f.l[t] = a;
