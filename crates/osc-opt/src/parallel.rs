@@ -23,32 +23,31 @@ where
     if !parallel || items.len() < 2 {
         return items.into_iter().map(job).collect();
     }
-    let n = items.len();
     let slots: Vec<Mutex<Option<T>>> = items.into_iter().map(|t| Mutex::new(Some(t))).collect();
-    let results: Vec<Mutex<Option<Result<R, E>>>> = (0..n).map(|_| Mutex::new(None)).collect();
     let next = AtomicUsize::new(0);
-    let work = || loop {
-        let k = next.fetch_add(1, Ordering::Relaxed);
-        let Some(slot) = slots.get(k) else { break };
-        // A slot is taken once (`next` hands each index out once); a poisoned lock only means
-        // another job panicked, which is resumed below.
-        if let Some(item) = slot.lock().unwrap_or_else(PoisonError::into_inner).take() {
-            let r = job(item);
-            *results[k].lock().unwrap_or_else(PoisonError::into_inner) = Some(r);
+    // Each thread takes the next index until none is left, and keeps its results by index.
+    let work = || {
+        let mut done = Vec::new();
+        loop {
+            let k = next.fetch_add(1, Ordering::Relaxed);
+            let Some(slot) = slots.get(k) else { return done };
+            // `next` hands each index out once; a poisoned lock only means another job
+            // panicked, which is resumed below.
+            if let Some(item) = slot.lock().unwrap_or_else(PoisonError::into_inner).take() {
+                done.push((k, job(item)));
+            }
         }
     };
-    thread::scope(|scope| {
-        let helper = thread::Builder::new().spawn_scoped(scope, &work).ok();
-        work();
-        if let Some(Err(panic)) = helper.map(|h| h.join()) {
-            resume_unwind(panic);
+    let mut done = thread::scope(|scope| {
+        let helper = thread::Builder::new().spawn_scoped(scope, work).ok();
+        let mut done = work();
+        if let Some(joined) = helper.map(|h| h.join()) {
+            done.extend(joined.unwrap_or_else(|panic| resume_unwind(panic)));
         }
+        done
     });
-    // Every index was handed out and its job returned (a panic would have been resumed above).
-    results
-        .into_iter()
-        .map(|r| r.into_inner().unwrap_or_else(PoisonError::into_inner).expect("each job ran to its end"))
-        .collect()
+    done.sort_unstable_by_key(|(k, _)| *k);
+    done.into_iter().map(|(_, r)| r).collect()
 }
 
 #[cfg(test)]
