@@ -88,3 +88,28 @@ fn where_no_step_is_halved_the_loop_is_the_plain_one() {
     assert_eq!(checked.tau, plain.tau);
     assert_eq!(checked.residuals, plain.residuals);
 }
+
+/// A loop that has no step starts for the level it is asked to step at gets an error, not a
+/// panic (the starts are the caller's: one per halving level).
+#[test]
+fn a_checked_step_without_its_start_is_an_error() {
+    struct Idle<'a>(&'a mut osc::control::Simulator);
+    impl osc::control::step_control::SteppedLoop for Idle<'_> {
+        fn observe_at(&mut self, _: f64, _: &[f64], _: &[f64]) -> Result<(), osc::control::ControlError> {
+            Ok(())
+        }
+        fn advance_by(&mut self, _: f64, _: f64, _: &mut [f64], _: &mut [f64]) -> Result<(), osc::control::ControlError> {
+            Ok(())
+        }
+        fn simulator(&mut self) -> &mut osc::control::Simulator {
+            self.0
+        }
+    }
+    let (trial, r) = demo();
+    let model = &trial.model.model;
+    let mut case = StepCase::new(model, r, &trial.track_settings, 1.35);
+    let (mut q, mut v) = (case.q.clone(), case.v.clone());
+    let mut lp = Idle(&mut case.sim);
+    let e = osc::control::step_control::checked_step(&mut lp, &mut [], 0, (1.35, 1.36), 0.01, &mut q, &mut v).unwrap_err();
+    assert!(e.to_string().contains("halving level 0 with 0 step starts"), "{e}");
+}

@@ -117,6 +117,9 @@ pub fn checked_step<L: SteppedLoop>(
     q: &mut [f64],
     v: &mut [f64],
 ) -> Result<usize, ControlError> {
+    if level >= starts.len() {
+        return Err(ControlError::BadInput(format!("checked_step at halving level {level} with {} step starts (one per level needed)", starts.len())));
+    }
     starts[level].save(lp.simulator(), q, v);
     let outcome = lp.advance_by(t, dt, q, v).and_then(|()| lp.observe_at(t_end, q, v));
     let sim = lp.simulator();
