@@ -2,6 +2,9 @@
 //! mass matrix. Run: `cargo run --release --example gait20_mass_matrix [path/to/model.urdf]`
 //! (default: `$OSC_SHARED/models/gait20.urdf`, OSC_SHARED defaulting to `../shared`).
 
+#[path = "support/mod.rs"]
+mod support;
+
 use osc::prelude::*;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -13,24 +16,11 @@ fn main() {
     }
 }
 
-fn run() -> Result<(), Box<dyn std::error::Error>> {
+fn run() -> Result<(), support::Failure> {
     let path = match std::env::args().nth(1) {
         Some(p) => PathBuf::from(p),
-        None => {
-            let shared = std::env::var_os("OSC_SHARED")
-                .filter(|s| !s.is_empty())
-                .map(PathBuf::from)
-                .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join("shared"));
-            let path = shared.join("models").join("gait20.urdf");
-            if !path.exists() {
-                return Err(format!(
-                    "{} not found: pass a URDF path, or set OSC_SHARED to the folder holding models/gait20.urdf",
-                    path.display()
-                )
-                .into());
-            }
-            path
-        }
+        None => support::shared_path("models/gait20.urdf")
+            .map_err(|e| format!("{e} (or pass a URDF path)"))?,
     };
     let model = load_urdf(&path, RootJoint::FreeFlyer)?;
     let mut data = Data::new(&model);
