@@ -751,3 +751,40 @@ fn an_implausible_coordinate_value_is_refused_by_name() {
     assert_eq!(with("pelvis_tx", MAX_TRANSLATION, false), None);
     assert_eq!(with("knee_angle_r", MAX_ROTATION, false), None);
 }
+
+/// The filter in two halves of the coordinates (one on a second thread, as the tracker runs it
+/// with `parallel`) gives the same splines, bit for bit, with and without the low-pass; an
+/// error is the same as the sequential one.
+#[test]
+fn coordinate_splines_in_parallel_are_the_sequential_ones() {
+    use osc::io::coordinate_splines::CoordinateSplines;
+    let osim = osc::io::human_lower_body(1.75, 75.0).unwrap();
+    let names = osim.model.dof_names().to_vec();
+    let n = 120;
+    let time: Vec<f64> = (0..n).map(|i| i as f64 / 120.0).collect();
+    let columns: Vec<Vec<f64>> = (0..names.len())
+        .map(|c| time.iter().map(|t| 0.1 * (1.0 + c as f64) * (std::f64::consts::TAU * (0.7 + 0.3 * c as f64) * t).sin()).collect())
+        .collect();
+    let motion = Table::new("walk", time, names, columns).unwrap();
+    for lowpass in [Some(6.0), None] {
+        let one = CoordinateSplines::new(&osim, &motion, lowpass).unwrap();
+        let two = CoordinateSplines::new_in_parallel(&osim, &motion, lowpass, true).unwrap();
+        assert_eq!(two.splines.len(), osim.model.nv());
+        // Bit for bit through the public API (the fit info holds NaNs for an interpolant, so
+        // the splines' own `==` is false even against themselves).
+        let probe: Vec<f64> = (0..=200).map(|i| -0.2 + 1.4 * i as f64 / 200.0).collect();
+        for (c, (a, b)) in one.splines.iter().zip(&two.splines).enumerate() {
+            assert_eq!(a.knots(), b.knots(), "coordinate {c}, lowpass {lowpass:?}");
+            assert_eq!(a.fitted_values(), b.fitted_values(), "coordinate {c}, lowpass {lowpass:?}");
+            for d in 0..3 {
+                let bits = |s: &osc::io::filter::SmoothingSpline| probe.iter().map(|&t| s.eval(t, d).to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(a), bits(b), "coordinate {c}, derivative {d}, lowpass {lowpass:?}");
+            }
+        }
+        assert_eq!(one.processing.time(), two.processing.time());
+    }
+    let bad = still_motion(&osim, "mtp_angle_l", 10, f64::INFINITY);
+    let err = |parallel| CoordinateSplines::new_in_parallel(&osim, &bad, Some(6.0), parallel).err().map(|e| e.to_string());
+    assert_eq!(err(true), err(false));
+    assert!(err(true).is_some_and(|e| e.contains("mtp_angle_l")));
+}

@@ -46,7 +46,7 @@ pub fn track(
 
     // Filter.
     let t = Instant::now();
-    let coordinates = coordinate_splines(osim, motion, settings.lowpass_hz)?;
+    let coordinates = coordinate_splines(osim, motion, settings.lowpass_hz, opt.parallel)?;
     wall.filter = t.elapsed().as_secs_f64();
 
     // Measured feet: the loads per foot, the ground, the contact model and the measurement.
@@ -336,11 +336,11 @@ pub fn analysed_range(motion: &Table, grf: &Table, range: Option<(f64, f64)>, se
 
 /// The filtered measured coordinates (OpenSim's ID processing), in the model's dof order: one
 /// set for the measured feet, the joint reference and the inverse dynamics.
-fn coordinate_splines(osim: &OsimModel, motion: &Table, lowpass_hz: Option<f64>) -> Result<CoordinateSplines, ControlError> {
+fn coordinate_splines(osim: &OsimModel, motion: &Table, lowpass_hz: Option<f64>, parallel: bool) -> Result<CoordinateSplines, ControlError> {
     if osim.model.nq() != osim.model.nv() {
         return Err(bad("the model has ball or free joints; OpenSim coordinates cannot be mapped to q".into()));
     }
-    Ok(CoordinateSplines::new(osim, motion, lowpass_hz)?)
+    Ok(CoordinateSplines::new_in_parallel(osim, motion, lowpass_hz, parallel)?)
 }
 
 /// The GRF columns of each contact foot, renamed `f{k}_ground_force_v*`, `f{k}_ground_force_p*`,

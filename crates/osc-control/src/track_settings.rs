@@ -250,9 +250,9 @@ impl TrackSettingsBuilder {
         self.opt = self.opt.weak_direction_stiffness(stiffness);
         self
     }
-    /// Use a second thread where the work splits ([`osc_opt::Settings::parallel`]: the feet's
-    /// optimal trajectories, the measured feet's kinematics, the inverse dynamics beside the
-    /// simulation; the same results, default on).
+    /// Use a second thread where the work splits ([`osc_opt::Settings::parallel`]: the filter's
+    /// coordinates, the feet's optimal trajectories, the measured feet's kinematics, the inverse
+    /// dynamics beside the simulation; the same results, default on).
     pub fn parallel(mut self, on: bool) -> Self {
         self.opt = self.opt.parallel(on);
         self

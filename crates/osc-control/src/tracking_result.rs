@@ -46,7 +46,8 @@ pub struct FootSeries {
 /// Wall time of each stage \[s\].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct WallTime {
-    /// The measured coordinates' filter and splines.
+    /// The measured coordinates' filter and splines (two halves of the coordinates, one on a
+    /// second thread, with `parallel`).
     pub filter: f64,
     /// The ground, the contact model and the measured feet.
     pub measured_feet: f64,

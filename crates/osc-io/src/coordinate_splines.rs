@@ -8,6 +8,7 @@ use crate::error::IoError;
 use crate::filter::{opensim::OpenSimIdProcessing, SmoothingSpline};
 use crate::osim::{MotionType, OsimModel};
 use crate::table::Table;
+use osc_core::map_in_parallel;
 
 /// The largest rotation a coordinate may take \[rad\]: 10⁴ rad, some 1600 turns, is far beyond any
 /// joint and any unwrapped pelvis heading; a larger value is a corrupt sample.
@@ -37,6 +38,13 @@ impl CoordinateSplines {
     /// rotational coordinates if the table says it is in degrees), processed with `lowpass_hz`
     /// (`None`: OpenSim's −1, no padding and no filtering).
     pub fn new(osim: &OsimModel, motion: &Table, lowpass_hz: Option<f64>) -> Result<Self, IoError> {
+        Self::new_in_parallel(osim, motion, lowpass_hz, false)
+    }
+
+    /// [`new`](Self::new), with `parallel` the coordinates in two halves, one on a second thread
+    /// ([`osc_core::map_in_parallel`]). Each column is filtered and splined by itself, so the
+    /// splines are the same either way.
+    pub fn new_in_parallel(osim: &OsimModel, motion: &Table, lowpass_hz: Option<f64>, parallel: bool) -> Result<Self, IoError> {
         let model = &osim.model;
         let origin = motion.shown_as("<motion>");
         let filter_err = |e: crate::filter::FilterError| IoError::Processing { what: "coordinates".into(), message: e.to_string() };
@@ -75,7 +83,13 @@ impl CoordinateSplines {
         }
         let processing = OpenSimIdProcessing::new(motion.time(), lowpass_hz).map_err(filter_err)?;
         let refs: Vec<&[f64]> = columns.iter().map(|x| x.as_slice()).collect();
-        let splines = processing.splines(&refs).map_err(filter_err)?;
+        let parts: Vec<&[&[f64]]> = if parallel && refs.len() > 1 {
+            let (first, second) = refs.split_at(refs.len() / 2);
+            vec![first, second]
+        } else {
+            vec![&refs]
+        };
+        let splines = map_in_parallel(parallel, parts, |part| processing.splines(part)).map_err(filter_err)?.into_iter().flatten().collect();
         Ok(Self { origin, processing, splines, motion: kinds })
     }
 

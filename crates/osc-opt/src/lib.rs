@@ -112,7 +112,6 @@ pub mod differentiate;
 pub mod error;
 pub mod least_distance;
 pub mod measurement;
-pub mod parallel;
 pub mod refine;
 pub mod settings;
 pub mod solver;
@@ -121,7 +120,8 @@ mod weak_directions;
 pub use belt::{estimate_belt_velocity, BeltEstimate};
 pub use differentiate::{differentiate, differentiate_weighted, left_jacobian, FootMotion};
 pub use error::{OptError, Result};
-pub use parallel::map_in_parallel;
+/// The threading helper of [`Settings::parallel`], from osc-core (where the tracker's filter uses it too).
+pub use osc_core::parallel::{self, map_in_parallel};
 pub use measurement::{measurement_of, opensim_contact, opensim_contact_levelled, opensim_measurement, OpenSimFoot, MAX_SAMPLES};
 pub use refine::{Refinement, RefinementReport};
 pub use settings::{QpSolver, Settings, SettingsBuilder};

@@ -1,7 +1,8 @@
-//! Independent jobs shared by the caller's thread and one helper where asked
-//! ([`crate::Settings::parallel`]): a measurement's feet (a foot's samples read only its own
-//! measurement and contact points), or the halves of a sample range, so that a machine with two
-//! cores does two in about the time of one.
+//! Independent jobs shared by the caller's thread and one helper where asked (`parallel`, as
+//! `osc_opt::Settings::parallel`): a measurement's feet (a foot's samples read only its own
+//! measurement and contact points), the halves of a sample range, or of the coordinates a filter
+//! processes, so that a machine with two cores does two in about the time of one. Not for the
+//! algorithms of one step, which allocate nothing and stay on the caller's thread.
 
 use std::panic::resume_unwind;
 use std::sync::atomic::{AtomicUsize, Ordering};
