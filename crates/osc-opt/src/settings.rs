@@ -82,9 +82,10 @@ pub struct Settings {
     /// Use a second thread where the work splits into independent parts: each foot's optimal
     /// trajectory (solve, refinement, differentiation) on its own thread, the measured feet's
     /// kinematics in two halves of the samples, and in the tracker the filter of the measured
-    /// coordinates in two halves of them and the inverse dynamics beside the simulation. The parts do not depend on each other, so the results are identical
-    /// either way; off, everything runs on the caller's thread (for callers that already run
-    /// one job per core). Default on.
+    /// coordinates in two halves of them and the inverse dynamics beside the simulation. The
+    /// parts do not depend on each other, so the results are identical either way; off,
+    /// everything runs on the caller's thread (for callers that already run one job per core).
+    /// Default on.
     pub parallel: bool,
 }
 

@@ -920,8 +920,7 @@ def optimal_foot_trajectories(
     thread where the work splits (each foot solved, refined and differentiated on its own
     thread; the measured feet's kinematics in two halves; in ``track``, the filter of the
     measured coordinates in two halves of them and the inverse dynamics beside the simulation),
-    the same results; False for callers that already run one job per
-    core], ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
+    the same results; False for callers that already run one job per core], ``lowpass_hz`` [6 Hz or None], ``ground_height`` [None: the median loaded COP height],
     ``level_soles_at`` [None, or the times (right, left) of a foot-flat sample at which each
     sole is levelled with the ground]. Raises ``InputError`` for an unknown key, a value of the
     wrong type or out of range, inputs that do not fit (no force on a foot body, a time range
