@@ -20,7 +20,7 @@ use crate::spatial::{Motion, Se3, Vector3};
 use nalgebra::Matrix3;
 
 /// One of the six axes: a unit direction and the function of one coordinate (or none) that
-/// gives the rotation angle [rad] or translation [m] along it.
+/// gives the rotation angle \[rad\] or translation \[m\] along it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TransformAxis {
     pub axis: Vector3<f64>,

@@ -62,9 +62,9 @@ pub struct Data {
     pub ddq: DVector<f64>,
     /// World position of the centre of mass. Filled by `center_of_mass`.
     pub com: Vector3<f64>,
-    /// Kinetic energy [J]. Filled by `kinetic_energy`.
+    /// Kinetic energy \[J\]. Filled by `kinetic_energy`.
     pub kinetic_energy: f64,
-    /// Potential energy in the model's gravity, zero at the world origin [J]. Filled by `potential_energy`.
+    /// Potential energy in the model's gravity, zero at the world origin \[J\]. Filled by `potential_energy`.
     pub potential_energy: f64,
 }
 

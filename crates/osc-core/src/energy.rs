@@ -22,7 +22,7 @@ pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Result<Vecto
     Ok(data.com)
 }
 
-/// Kinetic energy `½ vᵀ M v` [J]; fills `data.kinetic_energy`.
+/// Kinetic energy `½ vᵀ M v` \[J\]; fills `data.kinetic_energy`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> Result<f64> {
     check::data(model, data)?;
     check::configuration(model, q)?;
@@ -33,7 +33,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) -> R
     Ok(data.kinetic_energy)
 }
 
-/// Potential energy `−Σ mᵢ g·cᵢ` [J], zero with every centre of mass at the world origin;
+/// Potential energy `−Σ mᵢ g·cᵢ` \[J\], zero with every centre of mass at the world origin;
 /// fills `data.potential_energy`.
 pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> Result<f64> {
     check::data(model, data)?;

@@ -17,9 +17,9 @@ pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
 
 #[derive(Clone, Debug, PartialEq)]
 pub enum JointKind {
-    /// Rotation by `q` [rad] about a unit `axis` of the joint frame (right-hand rule).
+    /// Rotation by `q` \[rad\] about a unit `axis` of the joint frame (right-hand rule).
     Revolute { axis: Vector3<f64> },
-    /// Translation by `q` [m] along a unit `axis` of the joint frame.
+    /// Translation by `q` \[m\] along a unit `axis` of the joint frame.
     Prismatic { axis: Vector3<f64> },
     /// Six dofs. `q = [x y z qx qy qz qw]`: position and unit quaternion (scalar last) of the child
     /// in the joint frame; `v = [linear; angular]` velocity of the child in its own (local) frame.

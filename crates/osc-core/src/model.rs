@@ -78,7 +78,7 @@ pub struct Model {
     pub(crate) has_variable_subspace: bool,
 }
 
-/// Marks "no dof" in [`Model::dof_parent`]-style arrays.
+/// Marks "no dof" in [`Model::dof_parents`]-style arrays.
 pub const NO_DOF: usize = usize::MAX;
 
 impl Model {

@@ -16,9 +16,9 @@ use osc_core::{forward_kinematics, get_frame_placement, rnea, CubicSpline, Data,
 /// Settings of [`inverse_dynamics`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct InverseDynamicsSettings {
-    /// Low-pass cutoff for the coordinates [Hz]; `None`: no filtering (OpenSim's −1).
+    /// Low-pass cutoff for the coordinates \[Hz\]; `None`: no filtering (OpenSim's −1).
     pub lowpass_hz: Option<f64>,
-    /// Times to report [s]; `None`: the whole motion.
+    /// Times to report \[s\]; `None`: the whole motion.
     pub time_range: Option<(f64, f64)>,
 }
 

@@ -38,7 +38,7 @@
 //!    half order m = 3, unit weights, mode 3 ("known error variance"), VAL = 0. The mode-3
 //!    criterion is `RSS/n − VAL·(2·tr(I−A)/n − 1)` = `RSS/n`, which decreases with p, so GCVSPL
 //!    keeps halving p until its lower clamp p·el < 10⁻¹⁵ and fits with p = 10⁻¹⁵/el: the natural
-//!    quintic *interpolating* spline to within ~10⁻¹⁵ relative. [`Smoothing::Interpolate`] with
+//!    quintic *interpolating* spline to within ~10⁻¹⁵ relative. [`Smoothing::Interpolate`](crate::filter::Smoothing::Interpolate) with
 //!    degree 5 reproduces that.
 //! 5. The tool reports at the processed storage's times between the first index with time ≤ the
 //!    requested start and the last with time ≤ the requested end (`Storage::findIndex`), clipped to

@@ -24,9 +24,9 @@ use osc_core::spatial::{Inertia, Matrix3, Se3, Vector3};
 use osc_core::{BodyId, CoupledJoint, JointKind, ModelBuilder, TransformAxis};
 use table::Table;
 
-/// Heights the tables can describe [m] (adults; outside this range they would be extrapolated).
+/// Heights the tables can describe \[m\] (adults; outside this range they would be extrapolated).
 pub const HEIGHT_RANGE: [f64; 2] = [1.0, 2.5];
-/// Body masses accepted [kg].
+/// Body masses accepted \[kg\].
 pub const MASS_RANGE: [f64; 2] = [20.0, 300.0];
 
 /// The built-in model's parameters, validated; [`build`](Self::build) makes the model.
@@ -37,7 +37,7 @@ pub struct HumanLowerBody {
     figures: Figures,
 }
 
-/// The model of this height [m] and body mass [kg]: `HumanLowerBody::new(height_m, mass_kg)?.build()`
+/// The model of this height \[m\] and body mass \[kg\]: `HumanLowerBody::new(height_m, mass_kg)?.build()`
 /// (the defaults are 1.75 m and 75 kg).
 pub fn human_lower_body(height_m: f64, mass_kg: f64) -> Result<OsimModel, IoError> {
     HumanLowerBody::new(height_m, mass_kg)?.build()
@@ -91,12 +91,12 @@ impl Default for HumanLowerBody {
 }
 
 impl HumanLowerBody {
-    /// The default height [m].
+    /// The default height \[m\].
     pub const DEFAULT_HEIGHT: f64 = 1.75;
-    /// The default body mass [kg].
+    /// The default body mass \[kg\].
     pub const DEFAULT_MASS: f64 = 75.0;
 
-    /// Checks the height [m] and body mass [kg] against [`HEIGHT_RANGE`] and [`MASS_RANGE`]
+    /// Checks the height \[m\] and body mass \[kg\] against [`HEIGHT_RANGE`] and [`MASS_RANGE`]
     /// (NaN fails) and scales the tables.
     pub fn new(height_m: f64, mass_kg: f64) -> Result<Self, IoError> {
         check("height", "m", height_m, HEIGHT_RANGE)?;
@@ -118,13 +118,13 @@ impl HumanLowerBody {
         &self.figures
     }
 
-    /// The sole below the calcn origin [m]: `SoleLayout::default().with_sole_depth(d)` puts
+    /// The sole below the calcn origin \[m\]: `SoleLayout::default().with_sole_depth(d)` puts
     /// the default contact points on the soles.
     pub fn sole_depth(&self) -> f64 {
         self.figures.sole_depth
     }
 
-    /// `pelvis_ty` at which the soles touch y = 0 at the neutral pose (its default) [m].
+    /// `pelvis_ty` at which the soles touch y = 0 at the neutral pose (its default) \[m\].
     pub fn hip_height(&self) -> f64 {
         self.figures.hip_height
     }
