@@ -163,16 +163,8 @@ pub fn track(
         rec.last_residuals(model, &data);
         Ok(())
     };
-    let (simulated, side) = std::thread::scope(|scope| {
-        // Where the system gives no thread, the side job runs after the simulation.
-        let helper = opt.parallel.then(|| std::thread::Builder::new().spawn_scoped(scope, &side).ok()).flatten();
-        let simulated = simulate();
-        let side = match helper {
-            Some(h) => h.join().unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
-            None => side(),
-        };
-        (simulated, side)
-    });
+    // Where the system gives no thread, the side job runs after the simulation.
+    let (simulated, side) = osc_core::parallel::beside(opt.parallel, simulate, side);
     simulated?;
     let (grf_reference, id) = side?;
     wall.simulate = t.elapsed().as_secs_f64();

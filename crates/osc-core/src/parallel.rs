@@ -51,9 +51,43 @@ where
     done.into_iter().map(|(_, r)| r).collect()
 }
 
+/// `side` beside `main`: with `parallel`, `side` on a helper thread while the caller runs
+/// `main`; else, or where the system gives no thread, `side` after `main` on the caller's
+/// thread. A panic of `side` is resumed on the caller's thread once `main` is done.
+pub fn beside<A, B>(parallel: bool, main: impl FnOnce() -> A, side: impl Fn() -> B + Sync) -> (A, B)
+where
+    B: Send,
+{
+    if !parallel {
+        let a = main();
+        return (a, side());
+    }
+    thread::scope(|scope| {
+        // By reference, so that `side` is still here to run where no thread is made.
+        let helper = thread::Builder::new().spawn_scoped(scope, &side).ok();
+        let a = main();
+        let b = match helper {
+            Some(h) => h.join().unwrap_or_else(|panic| resume_unwind(panic)),
+            None => side(),
+        };
+        (a, b)
+    })
+}
+
+/// `items` as the parts [`map_in_parallel`] shares out: two halves with `parallel` and at least
+/// two items, else all of them as one part.
+pub fn halves<T>(parallel: bool, items: &[T]) -> Vec<&[T]> {
+    if parallel && items.len() > 1 {
+        let (first, second) = items.split_at(items.len() / 2);
+        vec![first, second]
+    } else {
+        vec![items]
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::map_in_parallel;
+    use super::{beside, halves, map_in_parallel};
 
     #[test]
     fn results_keep_the_item_order_on_threads_and_in_sequence() {
@@ -87,6 +121,34 @@ mod tests {
         });
         assert_eq!(lens, Ok(vec![2, 2]));
         assert_eq!(feet, vec![vec![1.0, 0.5], vec![2.0, 0.5]]);
+    }
+
+    #[test]
+    fn beside_runs_both_and_returns_both_results() {
+        for parallel in [false, true] {
+            let mut log = Vec::new();
+            let (a, b) = beside(parallel, || {
+                log.push("main");
+                1
+            }, || 2.5);
+            assert_eq!((a, b, log), (1, 2.5, vec!["main"]), "parallel = {parallel}");
+        }
+    }
+
+    #[test]
+    fn a_panicking_side_job_panics_the_caller() {
+        let caught = std::panic::catch_unwind(|| beside(true, || (), || -> () { panic!("side") }));
+        assert!(caught.is_err());
+    }
+
+    #[test]
+    fn halves_split_only_what_can_be_split() {
+        let items = [1, 2, 3, 4, 5];
+        assert_eq!(halves(true, &items), vec![&items[..2], &items[2..]]);
+        assert_eq!(halves(false, &items), vec![&items[..]]);
+        assert_eq!(halves(true, &items[..1]), vec![&items[..1]]);
+        let none: [i32; 0] = [];
+        assert_eq!(halves(true, &none), vec![&none[..]]);
     }
 
     #[test]

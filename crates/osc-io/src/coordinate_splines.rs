@@ -8,7 +8,7 @@ use crate::error::IoError;
 use crate::filter::{opensim::OpenSimIdProcessing, SmoothingSpline};
 use crate::osim::{MotionType, OsimModel};
 use crate::table::Table;
-use osc_core::map_in_parallel;
+use osc_core::parallel::{halves, map_in_parallel};
 
 /// The largest rotation a coordinate may take \[rad\]: 10⁴ rad, some 1600 turns, is far beyond any
 /// joint and any unwrapped pelvis heading; a larger value is a corrupt sample.
@@ -83,12 +83,7 @@ impl CoordinateSplines {
         }
         let processing = OpenSimIdProcessing::new(motion.time(), lowpass_hz).map_err(filter_err)?;
         let refs: Vec<&[f64]> = columns.iter().map(|x| x.as_slice()).collect();
-        let parts: Vec<&[&[f64]]> = if parallel && refs.len() > 1 {
-            let (first, second) = refs.split_at(refs.len() / 2);
-            vec![first, second]
-        } else {
-            vec![&refs]
-        };
+        let parts = halves(parallel, &refs);
         let splines = map_in_parallel(parallel, parts, |part| processing.splines(part)).map_err(filter_err)?.into_iter().flatten().collect();
         Ok(Self { origin, processing, splines, motion: kinds })
     }

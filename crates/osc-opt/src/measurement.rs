@@ -4,7 +4,7 @@
 //! sample rate.
 
 use crate::error::{OptError, Result};
-use crate::parallel::map_in_parallel;
+use crate::parallel::{halves, map_in_parallel};
 use crate::settings::Settings;
 use crate::solver::{MeasuredFoot, Measurement};
 use osc_contact::{ContactModel, FootId, FootSpec, Ground, PointSpec, RigidFoot, SoleLayout};
@@ -200,8 +200,7 @@ pub fn measurement_of(
     }
     // The feet by forward kinematics, sample by sample: the samples in two halves, on two
     // threads with `settings.parallel` (each sample on its own, so the same poses either way).
-    let halves = if settings.parallel { 2 } else { 1 };
-    let parts = map_in_parallel(settings.parallel, time.chunks(n.div_ceil(halves)), |times| -> Result<Vec<Vec<Se3>>> {
+    let parts = map_in_parallel(settings.parallel, halves(settings.parallel, &time), |times| -> Result<Vec<Vec<Se3>>> {
         let mut data = Data::new(model);
         let mut q = vec![0.0; model.nq()];
         let mut poses = vec![Vec::with_capacity(times.len()); frames.len()];
