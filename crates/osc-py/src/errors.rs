@@ -99,6 +99,11 @@ pub fn type_name(obj: &Bound<'_, PyAny>) -> String {
     obj.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into())
 }
 
+/// `settings[key]` as a bool, or an `InputError` naming the key and the type given.
+pub fn bool_setting(py: Python<'_>, key: &str, value: &Bound<'_, PyAny>) -> PyResult<bool> {
+    value.extract().map_err(|_| input_error(py, format!("settings['{key}']: expected a bool, got {}", type_name(value))))
+}
+
 /// Shorthand for an `InputError`.
 pub fn input_error(py: Python<'_>, message: impl Into<String>) -> PyErr {
     error(py, Kind::Input, message)

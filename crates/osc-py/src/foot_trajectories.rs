@@ -5,7 +5,7 @@
 
 use crate::arrays::{array_from_fn, read_vector};
 use crate::contact::{law_name, read_law};
-use crate::errors::{contact_error, detach_and_map, input_error, io_error, opt_error, type_name};
+use crate::errors::{bool_setting, contact_error, detach_and_map, input_error, io_error, opt_error, type_name};
 use crate::model::PyModel;
 use crate::opensim::{read_time_range, Loads, Motion, PyTable};
 use crate::refinement::read_refinement;
@@ -171,9 +171,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
                 "differentiation_cutoff" => b = b.differentiation_cutoff(optional_number(py, k, &value)?),
                 "refinement" => b = b.refinement(read_refinement(py, "settings['refinement']", &value)?),
                 "weak_direction_stiffness" => b = b.weak_direction_stiffness(optional_number(py, k, &value)?),
-                "parallel" => {
-                    b = b.parallel(value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected a bool, got {}", type_name(&value))))?)
-                }
+                "parallel" => b = b.parallel(bool_setting(py, k, &value)?),
                 "qp_solver" => {
                     let name: String = value.extract().map_err(|_| input_error(py, format!("settings['{k}']: expected \"dense\" or \"clarabel\"")))?;
                     b = b.qp_solver(match name.as_str() {

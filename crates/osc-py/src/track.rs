@@ -1,7 +1,7 @@
 //! `osc_gait.track`: the tracking pipeline of osc-control behind a typed Python surface, and
 //! its result (`TrackingResult`: numpy arrays, the metrics as a dict, `write(folder)`).
 
-use crate::errors::{core_error, error, input_error, io_error, table_error, type_name, Kind};
+use crate::errors::{bool_setting, core_error, error, input_error, io_error, table_error, type_name, Kind};
 use crate::model::PyModel;
 use crate::opensim::{as_path, load_external, read_time_range, PyExternalLoads, PyTable};
 use numpy::{PyArray1, PyArray2};
@@ -119,7 +119,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             "lowpass_hz" => b.lowpass_hz(if value.is_none() { None } else { Some(num(&value)?) }),
             "sole_depth" => b.sole_depth(num(&value)?),
             "sole_pairs" => b.sole_pairs(read_sole_pairs(py, "settings['sole_pairs']", &value)?),
-            "level_soles" => b.level_soles(value.extract().map_err(|_| input_error(py, format!("settings['level_soles']: expected a bool, got {}", type_name(&value))))?),
+            "level_soles" => b.level_soles(bool_setting(py, "level_soles", &value)?),
             "substeps" => b.substeps(value.extract().map_err(|_| input_error(py, "settings['substeps']: expected an integer ≥ 1"))?),
             "max_halvings" => {
                 simulation.max_halvings =
@@ -196,7 +196,7 @@ fn read_settings(py: Python<'_>, settings: Option<&Bound<'_, PyAny>>) -> PyResul
             "distal_joint_kp" => b.distal_joint_kp(if value.is_none() { None } else { Some(num(&value)?) }),
             "refinement" => b.refinement(read_refinement(py, "settings['refinement']", &value)?),
             "weak_direction_stiffness" => b.weak_direction_stiffness(if value.is_none() { None } else { Some(num(&value)?) }),
-            "parallel" => b.parallel(value.extract().map_err(|_| input_error(py, format!("settings['parallel']: expected a bool, got {}", type_name(&value))))?),
+            "parallel" => b.parallel(bool_setting(py, "parallel", &value)?),
             "preset" => b,
             other => {
                 return Err(input_error(py, format!("settings: unknown key '{other}' (known: {})", SETTING_KEYS.join(", "))));
