@@ -1,6 +1,6 @@
 //! `parallel`: the work split over two threads (each foot's optimal trajectory solved, refined
-//! and differentiated on its own; the measured feet's kinematics in two halves; the inverse
-//! dynamics and the reference's GRF beside the simulation) gives the sequential results bit for
+//! and differentiated on its own; the measured feet's kinematics and the filter's coordinates
+//! in two halves; the inverse dynamics and the reference's GRF beside the simulation) gives the sequential results bit for
 //! bit, since the parts do not read each other. The built-in trial, no shared data needed.
 
 use osc::control::walking_trial::demo_trial;
